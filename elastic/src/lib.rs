@@ -1,0 +1,1 @@
+//! The `elastic` layer (work in progress; see the crate description).

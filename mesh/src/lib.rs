@@ -1,0 +1,1 @@
+//! The `mesh` layer (work in progress; see the crate description).

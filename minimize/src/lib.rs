@@ -1,0 +1,1 @@
+//! The `minimize` layer (work in progress; see the crate description).

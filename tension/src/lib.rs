@@ -1,0 +1,1 @@
+//! The `tension` layer (work in progress; see the crate description).
