@@ -1,1 +1,32 @@
-//! The `mesh` layer (work in progress; see the crate description).
+//! The `mesh` layer: closed triangulated vesicles with a flat solid patch, their discrete
+//! geometry and mesh I/O. Topology and geometry only: no energies, no physics parameters.
+//!
+//! # Public API
+//! - [`Surface`]: positions (`positions()`, `positions_mut()`, `set_positions()`) plus a
+//!   [`Topology`] built once: `triangles()` (`&[[u32; 3]]`, counter-clockwise seen from
+//!   outside), per-facet [`Region`] (`Solid` / `Fluid`), per-vertex [`VertexClass`]
+//!   (`SolidInterior` / `Boundary` / `Fluid`).
+//! - [`Topology`] (flat CSR arrays): `edges()` (`[a, b]`, `a < b`), `edge_facets()`
+//!   (`[left, right]`), `facet_edges()`, `ring(v)` (one-ring, counter-clockwise),
+//!   `star(v)` (`star(v)[k]` = facet `(v, ring[k], ring[k+1])`), `ring_offsets()`,
+//!   `boundary_edges()` (solid on the left), `boundary_loops()`, `euler_characteristic()`,
+//!   `check_sphere()`.
+//! - Generators: [`icosphere`]`(subdivisions)`, [`geodesic_sphere`]`(frequency)`.
+//! - [`geometry`]: free functions `f(positions, topology, out)`: `facet_areas`,
+//!   `facet_normals`, `vertex_star_areas`, `enclosed_volume`, `total_area`, `region_area`,
+//!   `area_gradient`, `volume_gradient`, `vertex_area_volume_gradients`, `cotangent_weights`,
+//!   `angle_deficits`, `total_angle_deficit`, `gaussian_curvature`,
+//!   `mean_curvature_star_perp` (`h = ½ F·N/N·N`), `mixed_voronoi_areas`,
+//!   `mean_curvature_cotangent`, `reduced_volume`, `boundary_length`.
+//! - [`MeshError`]: the crate's error enum.
+
+pub mod error;
+pub mod geometry;
+pub mod sphere;
+pub mod surface;
+pub mod topology;
+
+pub use error::{MeshError, Result};
+pub use sphere::{geodesic_sphere, icosahedron, icosphere};
+pub use surface::Surface;
+pub use topology::{Region, Topology, VertexClass};
