@@ -1,0 +1,387 @@
+//! Bending energy `(B/2)∫(2H)² dA` (eqs M2, M3; discretised as S6A/S6B) summed over vertex stars.
+//!
+//! **Normalisation.** Our energy is `B Σ_v e_v` with `e_v` from [`StarKind`]; for
+//! [`StarKind::StarPerp`] this is **2B times** Surface Evolver's `star_perp_sq_mean_curvature`
+//! value `Σ_v h_v² A_v/3` (which tends to `4π` on a sphere), so a sphere gives `8πB`, the
+//! continuum value of `(B/2)∫(2H)² dA`. Eq S6A/S6B as printed (`B Σ h² A/3`) are therefore half of
+//! ours; the factor moves every bending-versus-line-energy balance.
+//!
+//! **Exact Hessian.** With `e_v = e(F_v, N_v, A_v)` and the star sums linear in per-facet pieces,
+//! `∇²E = B Σ_v J_vᵀ ∇²e J_v + B Σ_f ∇²φ_f`, where `J_v` is the 7-row Jacobian of `(F_v, N_v, A_v)`
+//! over the star's vertices and `φ_f` is the facet adjoint ([`facet_adjoint`]) weighted with
+//! `(∂e/∂F, ∂e/∂N, ∂e/∂A)` of its three vertices. The per-facet first and second derivatives are
+//! forward-mode dual numbers (exact), the 7-variable `∇²e` likewise.
+
+use crate::error::{ElasticError, Result};
+use crate::functional::{check_facets, check_len, finite, Functional};
+use crate::kernels::star::{
+    facet_adjoint, facet_adjoint_gradient, facet_star_terms, vertex_energy, vertex_energy_gradient,
+    StarKind,
+};
+use crate::kernels::{facet, hessian, jacobian};
+use crate::pattern::{HessianSink, Stencils};
+use nalgebra::Vector3;
+use std::sync::Mutex;
+
+/// One facet incident on a vertex: which facet, the vertex's position in it, and the star-local
+/// indices of the facet's three vertices.
+#[derive(Debug, Clone, Copy)]
+struct Incidence {
+    facet: u32,
+    role: u8,
+    local: [u16; 3],
+}
+
+#[derive(Debug, Default)]
+struct Scratch {
+    f: Vec<Vector3<f64>>,
+    n: Vec<Vector3<f64>>,
+    a: Vec<f64>,
+    lambda: Vec<Vector3<f64>>,
+    mu: Vec<Vector3<f64>>,
+    alpha: Vec<f64>,
+    energy: Vec<f64>,
+    jac: Vec<f64>,
+    tmp: Vec<f64>,
+    local: Vec<f64>,
+}
+
+/// Bending energy over all vertex stars of a mesh, star_perp or cotangent discretisation.
+///
+/// ```
+/// use elastic::{BendingEnergy, Functional, StarKind};
+/// // regular octahedron: every vertex star is symmetric
+/// let facets = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+/// let x = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0];
+/// let b = BendingEnergy::new(StarKind::StarPerp, 1.0, 6, &facets).unwrap();
+/// let e = b.value(&x).unwrap();
+/// assert!(e > 0.0 && e.is_finite());
+/// ```
+#[derive(Debug)]
+pub struct BendingEnergy {
+    kind: StarKind,
+    modulus: f64,
+    n_vertices: usize,
+    facets: Vec<[u32; 3]>,
+    star_ptr: Vec<usize>,
+    star_vertices: Vec<u32>,
+    inc_ptr: Vec<usize>,
+    inc: Vec<Incidence>,
+    max_star: usize,
+    scratch: Mutex<Scratch>,
+}
+
+impl BendingEnergy {
+    /// Bending modulus `modulus` (`B ≥ 0`) over the closed surface `facets` (all facets, outward).
+    pub fn new(
+        kind: StarKind,
+        modulus: f64,
+        n_vertices: usize,
+        facets: &[[u32; 3]],
+    ) -> Result<Self> {
+        if !(modulus.is_finite() && modulus >= 0.0) {
+            return Err(ElasticError::Parameter {
+                name: "bending_modulus",
+                value: modulus,
+                valid: "finite and >= 0",
+            });
+        }
+        check_facets(facets, n_vertices)?;
+        let mut count = vec![0usize; n_vertices + 1];
+        for f in facets {
+            for &v in f {
+                count[v as usize + 1] += 1;
+            }
+        }
+        for i in 0..n_vertices {
+            count[i + 1] += count[i];
+        }
+        let inc_ptr = count.clone();
+        let mut fill = count;
+        let mut raw = vec![(0u32, 0u8); inc_ptr[n_vertices]];
+        for (fi, f) in facets.iter().enumerate() {
+            for (r, &v) in f.iter().enumerate() {
+                raw[fill[v as usize]] = (fi as u32, r as u8);
+                fill[v as usize] += 1;
+            }
+        }
+        let mut star_ptr = vec![0usize];
+        let mut star_vertices = Vec::new();
+        let mut inc = Vec::with_capacity(raw.len());
+        let mut max_star = 1;
+        for v in 0..n_vertices {
+            let start = star_vertices.len();
+            star_vertices.push(v as u32);
+            for &(fi, _) in &raw[inc_ptr[v]..inc_ptr[v + 1]] {
+                for &w in &facets[fi as usize] {
+                    if !star_vertices[start..].contains(&w) {
+                        star_vertices.push(w);
+                    }
+                }
+            }
+            let star = &star_vertices[start..];
+            max_star = max_star.max(star.len());
+            for &(fi, r) in &raw[inc_ptr[v]..inc_ptr[v + 1]] {
+                let f = facets[fi as usize];
+                let local = f.map(|w| star.iter().position(|&s| s == w).expect("in star") as u16);
+                inc.push(Incidence {
+                    facet: fi,
+                    role: r,
+                    local,
+                });
+            }
+            star_ptr.push(star_vertices.len());
+        }
+        let n = n_vertices;
+        let d = 3 * max_star;
+        let scratch = Scratch {
+            f: vec![Vector3::zeros(); n],
+            n: vec![Vector3::zeros(); n],
+            a: vec![0.0; n],
+            lambda: vec![Vector3::zeros(); n],
+            mu: vec![Vector3::zeros(); n],
+            alpha: vec![0.0; n],
+            energy: vec![0.0; n],
+            jac: vec![0.0; 7 * d],
+            tmp: vec![0.0; 7 * d],
+            local: vec![0.0; d * d],
+        };
+        Ok(Self {
+            kind,
+            modulus,
+            n_vertices,
+            facets: facets.to_vec(),
+            star_ptr,
+            star_vertices,
+            inc_ptr,
+            inc,
+            max_star,
+            scratch: Mutex::new(scratch),
+        })
+    }
+
+    /// The discretisation.
+    pub fn kind(&self) -> StarKind {
+        self.kind
+    }
+    /// The bending modulus `B`.
+    pub fn modulus(&self) -> f64 {
+        self.modulus
+    }
+    /// The facets (all facets of the surface).
+    pub fn facets(&self) -> &[[u32; 3]] {
+        &self.facets
+    }
+    /// Vertices of the closed star of `v` (`v` first).
+    pub fn star(&self, v: usize) -> &[u32] {
+        &self.star_vertices[self.star_ptr[v]..self.star_ptr[v + 1]]
+    }
+    /// Largest number of vertices in a closed star.
+    pub fn max_star(&self) -> usize {
+        self.max_star
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Scratch> {
+        self.scratch.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Star sums `(F, N, A)` per vertex, then `e_v` and its partials; returns `Σ e_v` (per unit B).
+    fn accumulate(&self, x: &[f64], s: &mut Scratch) -> f64 {
+        s.f.iter_mut().for_each(|v| *v = Vector3::zeros());
+        s.n.iter_mut().for_each(|v| *v = Vector3::zeros());
+        s.a.iter_mut().for_each(|v| *v = 0.0);
+        for &f in &self.facets {
+            let p = facet::gather(x, f);
+            let p0 = Vector3::new(p[0], p[1], p[2]);
+            let p1 = Vector3::new(p[3], p[4], p[5]);
+            let p2 = Vector3::new(p[6], p[7], p[8]);
+            let u = (p1 - p0).cross(&(p2 - p0));
+            let norm = u.norm();
+            let half_n = u * (0.5 / norm);
+            let nv = u / 6.0;
+            let area = 0.5 * norm;
+            let e = [p2 - p1, p0 - p2, p1 - p0];
+            for r in 0..3 {
+                let v = f[r] as usize;
+                s.f[v] += half_n.cross(&e[r]);
+                s.n[v] += nv;
+                s.a[v] += area;
+            }
+        }
+        let mut total = 0.0;
+        for v in 0..self.n_vertices {
+            if self.inc_ptr[v] == self.inc_ptr[v + 1] {
+                s.energy[v] = 0.0;
+                s.lambda[v] = Vector3::zeros();
+                s.mu[v] = Vector3::zeros();
+                s.alpha[v] = 0.0;
+                continue;
+            }
+            let (e, l, m, a) = vertex_energy_gradient(self.kind, &s.f[v], &s.n[v], s.a[v]);
+            s.energy[v] = e;
+            s.lambda[v] = l;
+            s.mu[v] = m;
+            s.alpha[v] = a;
+            total += e;
+        }
+        total
+    }
+
+    /// Energy of each vertex star, `B e_v`, into `out` (length `n_vertices`). Summing gives the
+    /// energy; dividing by the vertex area `A_v/3` gives the density `(B/2)(2H)²`.
+    pub fn vertex_energies(&self, x: &[f64], out: &mut [f64]) -> Result<()> {
+        check_len("positions", x, self.n_vertices)?;
+        let mut s = self.lock();
+        self.accumulate(x, &mut s);
+        for (o, e) in out.iter_mut().zip(&s.energy) {
+            *o = self.modulus * e;
+        }
+        Ok(())
+    }
+
+    /// Star areas `A_v` (sum of incident facet areas) from the last evaluation at `x`.
+    pub fn star_areas(&self, x: &[f64], out: &mut [f64]) -> Result<()> {
+        check_len("positions", x, self.n_vertices)?;
+        let mut s = self.lock();
+        self.accumulate(x, &mut s);
+        out.iter_mut().zip(&s.a).for_each(|(o, a)| *o = *a);
+        Ok(())
+    }
+
+    /// Per-vertex mean curvature `h` of the discretisation: star_perp `h = ½ F·N/N·N`; cotangent
+    /// `h = ½ |F|/(A/3)` signed by `F·N`.
+    pub fn mean_curvatures(&self, x: &[f64], out: &mut [f64]) -> Result<()> {
+        check_len("positions", x, self.n_vertices)?;
+        let mut s = self.lock();
+        self.accumulate(x, &mut s);
+        for (v, o) in out.iter_mut().enumerate() {
+            let (f, n) = (s.f[v], s.n[v]);
+            *o = match self.kind {
+                StarKind::StarPerp => 0.5 * f.dot(&n) / n.norm_squared(),
+                StarKind::Cotangent => 1.5 * f.norm() / s.a[v] * f.dot(&n).signum(),
+            };
+        }
+        Ok(())
+    }
+}
+
+impl Functional for BendingEnergy {
+    fn name(&self) -> &str {
+        match self.kind {
+            StarKind::StarPerp => "bending",
+            StarKind::Cotangent => "bending_cotangent",
+        }
+    }
+    fn n_vertices(&self) -> usize {
+        self.n_vertices
+    }
+    fn value(&self, x: &[f64]) -> Result<f64> {
+        check_len("positions", x, self.n_vertices)?;
+        let mut s = self.lock();
+        let e = self.accumulate(x, &mut s);
+        finite(self.name(), self.modulus * e)
+    }
+    fn add_gradient(&self, x: &[f64], scale: f64, grad: &mut [f64]) -> Result<f64> {
+        check_len("positions", x, self.n_vertices)?;
+        check_len("gradient", grad, self.n_vertices)?;
+        let mut s = self.lock();
+        let e = finite(self.name(), self.modulus * self.accumulate(x, &mut s))?;
+        let sc = scale * self.modulus;
+        for &f in &self.facets {
+            let p = facet::gather(x, f);
+            let [a, b, c] = f.map(|v| v as usize);
+            let lambda = [s.lambda[a], s.lambda[b], s.lambda[c]];
+            let mu = s.mu[a] + s.mu[b] + s.mu[c];
+            let alpha = s.alpha[a] + s.alpha[b] + s.alpha[c];
+            let g = facet_adjoint_gradient(&p, &lambda, &mu, alpha);
+            facet::scatter(grad, f, &g, sc);
+        }
+        Ok(e)
+    }
+    /// Elements: the closed star of every vertex (`n_vertices` elements), then every facet.
+    fn stencils(&self, out: &mut Stencils) {
+        for v in 0..self.n_vertices {
+            out.push(self.star(v));
+        }
+        for f in &self.facets {
+            out.push(f);
+        }
+    }
+    fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        check_len("positions", x, self.n_vertices)?;
+        let mut guard = self.lock();
+        let s = &mut *guard;
+        finite(self.name(), self.accumulate(x, s))?;
+        let b = self.modulus;
+        // Gauss-Newton-like part: J_vᵀ ∇²e J_v per star
+        for v in 0..self.n_vertices {
+            let m = self.star_ptr[v + 1] - self.star_ptr[v];
+            let d = 3 * m;
+            let jac = &mut s.jac[..7 * d];
+            jac.iter_mut().for_each(|j| *j = 0.0);
+            for inc in &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]] {
+                let f = self.facets[inc.facet as usize];
+                let role = inc.role as usize;
+                let (_, jf) = jacobian(|p| facet_star_terms(&p, role), &facet::gather(x, f));
+                for (a, &l) in inc.local.iter().enumerate() {
+                    for k in 0..3 {
+                        let col = 3 * l as usize + k;
+                        for (r, row) in jf.iter().enumerate() {
+                            jac[r * d + col] += row[3 * a + k];
+                        }
+                    }
+                }
+            }
+            let y = [
+                s.f[v].x, s.f[v].y, s.f[v].z, s.n[v].x, s.n[v].y, s.n[v].z, s.a[v],
+            ];
+            let kind = self.kind;
+            let (_, _, g) = hessian(
+                |y| vertex_energy(kind, [y[0], y[1], y[2]], [y[3], y[4], y[5]], y[6]),
+                &y,
+            );
+            // tmp = G J (7 × d)
+            let tmp = &mut s.tmp[..7 * d];
+            for r in 0..7 {
+                for c in 0..d {
+                    let mut acc = 0.0;
+                    for q in 0..7 {
+                        acc += g[r][q] * jac[q * d + c];
+                    }
+                    tmp[r * d + c] = acc;
+                }
+            }
+            let local = &mut s.local[..d * d];
+            for c in 0..d {
+                for r in 0..=c {
+                    let mut acc = 0.0;
+                    for q in 0..7 {
+                        acc += jac[q * d + r] * tmp[q * d + c];
+                    }
+                    local[c * d + r] = b * acc;
+                }
+            }
+            sink.add(v, local);
+        }
+        // second-order part: Hessian of the facet adjoints
+        for (fi, &f) in self.facets.iter().enumerate() {
+            let [i, j, k] = f.map(|v| v as usize);
+            let lambda = [s.lambda[i], s.lambda[j], s.lambda[k]].map(|l| [l.x, l.y, l.z]);
+            let mu = s.mu[i] + s.mu[j] + s.mu[k];
+            let mu = [mu.x, mu.y, mu.z];
+            let alpha = s.alpha[i] + s.alpha[j] + s.alpha[k];
+            let (_, _, h) = hessian(
+                |p| facet_adjoint(&p, &lambda, &mu, alpha),
+                &facet::gather(x, f),
+            );
+            let mut flat = [0.0; 81];
+            for c in 0..9 {
+                for r in 0..9 {
+                    flat[c * 9 + r] = b * h[r][c];
+                }
+            }
+            sink.add(self.n_vertices + fi, &flat);
+        }
+        Ok(())
+    }
+}
