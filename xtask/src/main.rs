@@ -1,1 +1,79 @@
-fn main() {}
+//! Project tasks. Run as `cargo xtask <command>`:
+//!
+//! - `scene FILE.toml [--json]`: run a scene (see the README for the schema).
+//! - `reproduce-figures [--out DIR] [--only fig1c,...]`: the paper's figures, their data and REPORT.md.
+
+mod error;
+mod figures;
+mod output;
+mod report;
+mod scene;
+
+use std::path::PathBuf;
+
+use error::XtaskError;
+
+const USAGE: &str = "usage:
+  cargo xtask scene FILE.toml [--json]
+  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]";
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Err(e) = run(&args) {
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code());
+    }
+}
+
+fn run(args: &[String]) -> Result<(), XtaskError> {
+    let (cmd, rest) = args
+        .split_first()
+        .ok_or_else(|| XtaskError::Usage(format!("no command given\n{USAGE}")))?;
+    match cmd.as_str() {
+        "scene" => run_scene(rest),
+        "reproduce-figures" => figures::reproduce(&figures::Options::parse(rest)?),
+        "help" | "--help" | "-h" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => Err(XtaskError::Usage(format!(
+            "unknown command `{other}`\n{USAGE}"
+        ))),
+    }
+}
+
+fn run_scene(args: &[String]) -> Result<(), XtaskError> {
+    let mut file = None;
+    let mut json = false;
+    for a in args {
+        match a.as_str() {
+            "--json" => json = true,
+            s if s.starts_with("--") => {
+                return Err(XtaskError::Usage(format!(
+                    "unknown option `{s}` for `scene`\n{USAGE}"
+                )))
+            }
+            s => {
+                if file.replace(PathBuf::from(s)).is_some() {
+                    return Err(XtaskError::Usage(format!(
+                        "`scene` takes one file\n{USAGE}"
+                    )));
+                }
+            }
+        }
+    }
+    let file =
+        file.ok_or_else(|| XtaskError::Usage(format!("`scene` needs a FILE.toml\n{USAGE}")))?;
+    let loaded = scene::load(&file)?;
+    let out = scene::run(&loaded)?;
+    if json {
+        let text = serde_json::to_string(&out).map_err(|e| XtaskError::Io {
+            path: "stdout".into(),
+            message: format!("cannot serialise the output: {e}"),
+        })?;
+        println!("{text}");
+    } else {
+        print!("{}", scene::summary(&out));
+    }
+    Ok(())
+}

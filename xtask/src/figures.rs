@@ -1,0 +1,222 @@
+//! `cargo xtask reproduce-figures`: the paper's figures as data (CSV), and REPORT.md.
+
+use std::{path::PathBuf, time::Instant};
+
+use phase::{
+    equilibrium_area::relative_equilibrium_area_equal_kappa,
+    liquidus::{LiquidusModel, PaperPolynomial},
+    LiquidusTable, Membrane, SolidFraction,
+};
+
+use crate::{
+    error::XtaskError,
+    output::{prepare_dir, write_atomic, Csv},
+    report::Report,
+};
+
+/// Every figure this command can produce.
+pub const FIGURES: &[&str] = &["fig1b", "fig1c"];
+
+/// Command-line options.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Figures to produce (all if empty).
+    pub only: Vec<String>,
+}
+
+impl Options {
+    /// Parses `[--out DIR] [--only a,b]`.
+    pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
+        let mut out = PathBuf::from("figures");
+        let mut only = Vec::new();
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--out" => {
+                    out = PathBuf::from(
+                        it.next()
+                            .ok_or_else(|| XtaskError::Usage("`--out` needs a folder".into()))?,
+                    )
+                }
+                "--only" => {
+                    let list = it
+                        .next()
+                        .ok_or_else(|| XtaskError::Usage("`--only` needs a comma-separated list".into()))?;
+                    for f in list.split(',').map(str::trim).filter(|f| !f.is_empty()) {
+                        if !FIGURES.contains(&f) {
+                            return Err(XtaskError::Usage(format!(
+                                "`--only`: unknown figure `{f}`; valid: {}",
+                                FIGURES.join(", ")
+                            )));
+                        }
+                        only.push(f.to_string());
+                    }
+                }
+                other => {
+                    return Err(XtaskError::Usage(format!(
+                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST)"
+                    )))
+                }
+            }
+        }
+        Ok(Self { out, only })
+    }
+
+    fn wants(&self, fig: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|f| f == fig)
+    }
+}
+
+/// The three compositions of Figure 1B/C, DPPC wt%.
+pub const COMPOSITIONS_WT: [f64; 3] = [30.0, 50.0, 70.0];
+
+/// Runs the requested figures and writes REPORT.md.
+pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
+    prepare_dir(&opts.out)?;
+    let mut report = Report::default();
+    let start = Instant::now();
+    if opts.wants("fig1b") {
+        let t = Instant::now();
+        eprintln!("[fig1b] liquidus data and fits");
+        fig1b(opts, &mut report)?;
+        report.timing("fig1b: liquidus fits", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("fig1c") {
+        let t = Instant::now();
+        eprintln!("[fig1c] solid area fraction and equilibrium area");
+        fig1c(opts, &mut report)?;
+        report.timing("fig1c: phase anchors and curves", t.elapsed().as_secs_f64());
+    }
+    report.timing("total", start.elapsed().as_secs_f64());
+    write_atomic(&opts.out.join("REPORT.md"), report.render().as_bytes())?;
+    eprintln!("wrote {}", opts.out.join("REPORT.md").display());
+    Ok(())
+}
+
+/// Figure 1B / S1: the liquidus table and both fits.
+fn fig1b(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
+    let table = LiquidusTable::embedded();
+    let mono = phase::default_liquidus();
+    let poly = PaperPolynomial::fit(&table)?;
+    let mut data = Csv::new(&["dppc_mole_fraction", "t_liquidus_c", "t_std_c"]);
+    for p in table.points() {
+        data.row(&[
+            p.dppc_mole_fraction,
+            p.t_liquidus_c,
+            p.t_std_c.unwrap_or(f64::NAN),
+        ]);
+    }
+    data.write(&opts.out.join("fig1b_liquidus_data.csv"))?;
+    let mut fits = Csv::new(&[
+        "temperature_c",
+        "monotone_fluid_mole_fraction",
+        "polynomial_fluid_mole_fraction",
+    ]);
+    let (lo, hi) = mono.valid_range_c();
+    let n = 480;
+    for i in 0..=n {
+        let t = lo + (hi - lo) * i as f64 / n as f64;
+        // Where the polynomial is invalid it has no value: the cell is left empty (NaN in the row).
+        fits.row(&[
+            t,
+            mono.fluid_mole_fraction(t)?,
+            poly.fluid_mole_fraction(t).unwrap_or(f64::NAN),
+        ]);
+    }
+    fits.write(&opts.out.join("fig1b_liquidus_fits.csv"))?;
+    let d = poly.diagnostics();
+    report.section(
+        "Liquidus fits (Figure 1B / S1)",
+        format!(
+            "The liquidus table is a reconstruction from the paper's anchor values, not the measured Figure S1 \
+             data.\n\n- paper's sixth-order polynomial (Chebyshev basis, SVD): condition number {:.1}, rms residual \
+             {:.2e} in x_A; valid (monotone and inside 0..1) from {:.2} to {:.2} °C; leaves 0..1 on {:?} °C; not \
+             monotone on {:?} °C.\n- monotone cubic (default): interpolates the data, valid {:.1}-{:.1} °C.\n",
+            d.condition_number.unwrap_or(f64::NAN),
+            d.rms_residual,
+            d.valid_range_c.0,
+            d.valid_range_c.1,
+            d.out_of_unit_ranges_c,
+            d.non_monotone_ranges_c,
+            lo,
+            hi
+        ),
+    );
+    Ok(())
+}
+
+/// Figure 1C: φs(T) and A_eq(T) for 30/50/70 wt%, and the phase anchors of the paper.
+fn fig1c(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
+    let mut csv = Csv::new(&[
+        "dppc_wt_percent",
+        "temperature_c",
+        "solid_area_fraction",
+        "equilibrium_area",
+    ]);
+    for &w in &COMPOSITIONS_WT {
+        let m = Membrane::from_wt_percent(w)?;
+        let n = 360;
+        for i in 0..=n {
+            let t = 40.0 - 18.0 * i as f64 / n as f64;
+            let phi = m.solid_area_fraction(t)?;
+            let a = relative_equilibrium_area_equal_kappa(&m, t, 40.0, 0.005, 0.17)?;
+            csv.row(&[w, t, phi, a]);
+        }
+    }
+    csv.write(&opts.out.join("fig1c_phase.csv"))?;
+
+    let m50 = Membrane::from_mole_fraction(0.517)?;
+    report.anchor(
+        "SI §2",
+        "x_A at 34 °C, z_A = 0.517",
+        0.432,
+        m50.fluid_mole_fraction(34.0)?,
+        0.005,
+        "monotone liquidus on the reconstructed table",
+    );
+    report.anchor(
+        "SI §2, eq S1",
+        "φs at 34 °C, z_A = 0.517",
+        0.12,
+        m50.solid_area_fraction(34.0)?,
+        0.01,
+        "",
+    );
+    report.anchor(
+        "SI §2, eq S2",
+        "A_eq(34 °C)/A_eq(40 °C), z_A = 0.517",
+        0.95,
+        relative_equilibrium_area_equal_kappa(&m50, 34.0, 40.0, 0.005, 0.17)?,
+        0.005,
+        "closed form of eq 1B for κ_F = κ_S",
+    );
+    let m70 = Membrane::from_wt_percent(70.0)?;
+    report.anchor(
+        "Fig 1C text",
+        "φs 2 °C below the liquidus, 70 wt%",
+        0.30,
+        m70.solid_area_fraction(m70.liquidus_temperature_c() - 2.0)?,
+        0.05,
+        "\"~30%\" read from the text; the table is a reconstruction",
+    );
+    let m30 = Membrane::from_wt_percent(30.0)?;
+    report.anchor(
+        "Fig 1C text",
+        "φs at 22 °C, 30 wt%",
+        0.14,
+        m30.solid_area_fraction(22.0)?,
+        0.03,
+        "\"~14%\" at room temperature (22 °C assumed)",
+    );
+    report.anchor(
+        "Fig 2C text",
+        "φs at 22 °C, 70 wt%",
+        0.50,
+        m70.solid_area_fraction(22.0)?,
+        0.05,
+        "the reconstructed table cannot meet this and the 2 °C statement at once (see shared/data/README.md)",
+    );
+    Ok(())
+}

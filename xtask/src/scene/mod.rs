@@ -1,0 +1,152 @@
+//! Scenes: TOML files that say what to compute. `cargo xtask scene FILE.toml [--json]`.
+//!
+//! Only the stages that the scene's sections ask for are run: a scene with `[membrane]` and `[phase]` computes the
+//! phase diagram quantities and nothing else.
+//!
+//! Schema (all keys are checked; an unknown key is an error):
+//! ```toml
+//! [membrane]
+//! dppc_wt_percent = 50.0          # or dppc_mole_fraction = 0.517 (exactly one of the two)
+//! liquidus = "monotone"           # or "paper-polynomial" (default "monotone")
+//! # liquidus_csv = "my-liquidus.csv"   # optional; relative paths are relative to the scene file
+//! # solidus_mole_fraction = 0.95       # y_A, in (0, 1]
+//! # molar_area_ratio = 0.6667          # c = A_S/A_L, > 0
+//! [phase]
+//! temperatures_c = [34.0, 30.0]
+//! # reference_temperature_c = 40.0     # A_eq = 1 here
+//! # kappa_per_c = 0.005                # κ_F = κ_S
+//! # delta_area_fluid_to_solid = 0.17   # ΔA^{f-s}
+//! ```
+
+mod membrane;
+mod phase_stage;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::XtaskError;
+
+pub use membrane::MembraneSection;
+pub use phase_stage::{PhaseOutput, PhaseSection};
+
+/// A whole scene file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The membrane: composition and phase diagram (required).
+    pub membrane: MembraneSection,
+    /// Phase-diagram quantities at a list of temperatures.
+    pub phase: Option<PhaseSection>,
+}
+
+/// A scene with the file it came from (for error messages and relative paths).
+#[derive(Debug, Clone)]
+pub struct LoadedScene {
+    /// The parsed scene.
+    pub scene: Scene,
+    /// The file name as given.
+    pub file: String,
+    /// Directory of the scene file, for relative paths inside it.
+    pub dir: PathBuf,
+}
+
+/// Everything a scene computed; serialised as one JSON object with one key per stage that ran.
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneOutput {
+    /// The `[phase]` stage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phase: Option<PhaseOutput>,
+}
+
+/// Reads and parses a scene file; schema errors carry the TOML line and column.
+pub fn load(path: &Path) -> Result<LoadedScene, XtaskError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| XtaskError::Io {
+        path: file.clone(),
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse(&text, &file, dir)
+}
+
+/// Parses scene text (see [`load`]).
+pub fn parse(text: &str, file: &str, dir: PathBuf) -> Result<LoadedScene, XtaskError> {
+    let scene: Scene = toml::from_str(text).map_err(|e| XtaskError::Schema {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    Ok(LoadedScene {
+        scene,
+        file: file.to_string(),
+        dir,
+    })
+}
+
+/// Runs every stage the scene asks for. All inputs are validated before anything is computed.
+pub fn run(loaded: &LoadedScene) -> Result<SceneOutput, XtaskError> {
+    let ctx = Ctx { file: &loaded.file };
+    let membrane = loaded.scene.membrane.build(&ctx, &loaded.dir)?;
+    let phase = match &loaded.scene.phase {
+        Some(section) => Some(section.run(&ctx, &membrane)?),
+        None => None,
+    };
+    Ok(SceneOutput { phase })
+}
+
+/// Validation context: knows the file name for error messages.
+pub(crate) struct Ctx<'a> {
+    pub file: &'a str,
+}
+
+impl Ctx<'_> {
+    /// An [`XtaskError::Invalid`] for `key` = `value`.
+    pub fn invalid(
+        &self,
+        key: &str,
+        value: impl std::fmt::Display,
+        valid: impl Into<String>,
+    ) -> XtaskError {
+        XtaskError::Invalid {
+            file: self.file.to_string(),
+            key: key.to_string(),
+            value: value.to_string(),
+            valid: valid.into(),
+        }
+    }
+
+    /// `value` must be finite and in [lo, hi].
+    pub fn in_closed(&self, key: &str, value: f64, lo: f64, hi: f64) -> Result<f64, XtaskError> {
+        if value.is_finite() && value >= lo && value <= hi {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                key,
+                value,
+                format!("must be a finite number in [{lo}, {hi}]"),
+            ))
+        }
+    }
+
+    /// `value` must be finite and in (lo, hi).
+    pub fn in_open(&self, key: &str, value: f64, lo: f64, hi: f64) -> Result<f64, XtaskError> {
+        if value.is_finite() && value > lo && value < hi {
+            Ok(value)
+        } else {
+            Err(self.invalid(
+                key,
+                value,
+                format!("must be a finite number in ({lo}, {hi})"),
+            ))
+        }
+    }
+}
+
+/// Human-readable summary of a scene's output.
+pub fn summary(out: &SceneOutput) -> String {
+    let mut s = String::new();
+    if let Some(p) = &out.phase {
+        s.push_str(&p.summary());
+    }
+    s
+}

@@ -1,0 +1,60 @@
+//! `cargo xtask reproduce-figures` as a user runs it.
+
+use std::process::Command;
+
+fn xtask() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+}
+
+#[test]
+fn reproduce_figures_writes_data_and_report() {
+    let dir = std::env::temp_dir().join(format!("xtask-repro-{}", std::process::id()));
+    let out = xtask()
+        .args(["reproduce-figures", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("fig1c_phase.csv")).unwrap();
+    assert!(csv.starts_with("dppc_wt_percent,temperature_c,solid_area_fraction,equilibrium_area\n"));
+    assert_eq!(csv.lines().count(), 1 + 3 * 361);
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    assert!(report.contains("x_A at 34 °C"));
+    // No temporary files are left behind.
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.contains(".tmp-"), "{name}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unwritable_output_folder_is_reported_before_computing() {
+    // A path below a regular file can never be created, even as root.
+    let file = std::env::temp_dir().join(format!("xtask-not-a-dir-{}", std::process::id()));
+    std::fs::write(&file, b"x").unwrap();
+    let out = xtask()
+        .args(["reproduce-figures", "--out"])
+        .arg(file.join("figs"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("output folder cannot be used"), "{err}");
+    assert!(!err.contains("[fig1c]"), "nothing was computed: {err}");
+    std::fs::remove_file(&file).unwrap();
+}
+
+#[test]
+fn unknown_figure_is_a_usage_error() {
+    let out = xtask()
+        .args(["reproduce-figures", "--only", "fig9"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown figure `fig9`"));
+}

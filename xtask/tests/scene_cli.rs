@@ -1,0 +1,177 @@
+//! The scene runner as a user meets it: the binary, real files, exit codes and messages.
+
+use std::{path::PathBuf, process::Command};
+
+fn xtask() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR")).arg("scene");
+    c
+}
+
+fn scenes_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes")
+}
+
+/// Writes `text` to a fresh scene file and runs it with `--json`.
+fn run_text(name: &str, text: &str) -> std::process::Output {
+    let dir = std::env::temp_dir().join(format!("xtask-scene-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    xtask().arg(&path).arg("--json").output().unwrap()
+}
+
+fn assert_bad(out: &std::process::Output, needles: &[&str]) {
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "exit code; stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty(), "no partial output on stdout");
+    let err = String::from_utf8_lossy(&out.stderr);
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks `{n}`: {err}");
+    }
+}
+
+/// The README's example: `cargo xtask scene scenes/si-example-50wt.toml --json` gives the SI section 2 numbers.
+#[test]
+fn readme_scene_example_reproduces_si_example() {
+    let out = xtask()
+        .arg(scenes_dir().join("si-example-50wt.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let points = v["phase"]["points"].as_array().unwrap();
+    let p34 = points.iter().find(|p| p["temperature_c"] == 34.0).unwrap();
+    assert!((p34["fluid_mole_fraction"].as_f64().unwrap() - 0.432).abs() < 0.005);
+    assert!((p34["solid_area_fraction"].as_f64().unwrap() - 0.12).abs() < 0.01);
+    assert!((p34["equilibrium_area"].as_f64().unwrap() - 0.95).abs() < 0.005);
+    assert!(p34["d_solid_area_fraction_dt"].as_f64().unwrap() < 0.0);
+    assert!(v["phase"]["liquidus_temperature_c"].as_f64().unwrap() > 36.0);
+    // Only the requested stage ran.
+    assert_eq!(v.as_object().unwrap().len(), 1);
+}
+
+#[test]
+fn every_example_scene_runs() {
+    for entry in std::fs::read_dir(scenes_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let out = xtask().arg(&path).output().unwrap();
+            assert!(
+                out.status.success(),
+                "{}: {}",
+                path.display(),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(!out.stdout.is_empty());
+        }
+    }
+}
+
+/// z ≥ y_A = 0.95: no two-phase region on this tie line.
+#[test]
+fn composition_at_solidus_is_rejected() {
+    let out = run_text(
+        "z.toml",
+        "[membrane]\ndppc_mole_fraction = 0.95\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(&out, &["membrane.dppc_mole_fraction", "0.95", "(0, 0.95)"]);
+    let out = run_text(
+        "w.toml",
+        "[membrane]\ndppc_wt_percent = 96.0\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(&out, &["membrane.dppc_wt_percent", "96", "solidus"]);
+}
+
+/// A string where a number belongs: the TOML error names the key, the line and the column.
+#[test]
+fn string_for_number_is_rejected_with_line_and_column() {
+    let out = run_text(
+        "s.toml",
+        "[membrane]\ndppc_wt_percent = \"fifty\"\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(
+        &out,
+        &["line 2", "column", "dppc_wt_percent", "invalid type"],
+    );
+}
+
+#[test]
+fn unknown_key_is_rejected() {
+    let out = run_text(
+        "u.toml",
+        "[membrane]\ndppc_wt_percent = 50.0\ncholesterol = 0.1\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(&out, &["unknown field `cholesterol`", "dppc_wt_percent"]);
+    let out = run_text("u2.toml", "[membrane]\ndppc_wt_percent = 50.0\n[phses]\n");
+    assert_bad(&out, &["unknown field `phses`"]);
+}
+
+#[test]
+fn missing_or_double_composition_is_rejected() {
+    assert_bad(
+        &run_text("m.toml", "[membrane]\n[phase]\ntemperatures_c = [30.0]\n"),
+        &["missing composition"],
+    );
+    assert_bad(
+        &run_text(
+            "d.toml",
+            "[membrane]\ndppc_wt_percent = 50.0\ndppc_mole_fraction = 0.5\n",
+        ),
+        &["exactly one"],
+    );
+    assert_bad(
+        &run_text("n.toml", "[phase]\ntemperatures_c = [30.0]\n"),
+        &["missing field `membrane`"],
+    );
+}
+
+#[test]
+fn temperature_outside_the_model_is_rejected() {
+    let out = run_text(
+        "t.toml",
+        "[membrane]\ndppc_wt_percent = 30.0\n[phase]\ntemperatures_c = [30.0, 10.0]\n",
+    );
+    assert_bad(&out, &["phase.temperatures_c[1]", "10", "16.90"]);
+    let out = run_text(
+        "nan.toml",
+        "[membrane]\ndppc_wt_percent = nan\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(&out, &["membrane.dppc_wt_percent", "NaN"]);
+    // The paper polynomial refuses the range where it is negative.
+    let out = run_text(
+        "p.toml",
+        "[membrane]\ndppc_wt_percent = 30.0\nliquidus = \"paper-polynomial\"\n[phase]\ntemperatures_c = [19.5]\n",
+    );
+    assert_bad(&out, &["phase.temperatures_c[0]", "19.5", "21.30"]);
+}
+
+#[test]
+fn missing_liquidus_file_is_rejected() {
+    let out = run_text(
+        "f.toml",
+        "[membrane]\ndppc_wt_percent = 50.0\nliquidus_csv = \"nope.csv\"\n[phase]\ntemperatures_c = [30.0]\n",
+    );
+    assert_bad(&out, &["membrane.liquidus_csv", "nope.csv", "no such file"]);
+}
+
+#[test]
+fn unknown_liquidus_model_is_rejected() {
+    let out = run_text(
+        "l.toml",
+        "[membrane]\ndppc_wt_percent = 50.0\nliquidus = \"spline\"\n",
+    );
+    assert_bad(
+        &out,
+        &["unknown variant `spline`", "monotone", "paper-polynomial"],
+    );
+}
