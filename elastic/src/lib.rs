@@ -60,6 +60,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod error;
+pub mod evolver;
 pub mod functional;
 pub mod kernels;
 pub mod model;

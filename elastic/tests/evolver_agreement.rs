@@ -1,0 +1,55 @@
+//! Surface Evolver agreement on the same mesh (issue 5, acceptance 4): bending (after the factor
+//! 2B), strain, areas and volume, values and gradients, to 1e-9 relative, on a sphere and on a
+//! perturbed composite mesh. Skipped, with a printed reason, where `evolver-nox-d` is absent.
+
+mod common;
+
+use common::*;
+use elastic::evolver::{compare, evolver_executable};
+use elastic::Parameters;
+
+fn work_dir(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("elastic-evolver-{}-{name}", std::process::id()))
+}
+
+#[test]
+fn evolver_agrees_on_sphere_and_perturbed_composite() {
+    let Some(exe) = evolver_executable() else {
+        println!("SKIPPED: evolver-nox-d not found on PATH (set EVOLVER=/path/to/evolver to run this check)");
+        return;
+    };
+    let p = Parameters::default();
+    // sphere: all fluid
+    let s = mesh::icosphere(3).unwrap();
+    let c = compare(
+        &s,
+        s.positions(),
+        &p,
+        "icosphere(3)",
+        &exe,
+        &work_dir("sphere"),
+    )
+    .unwrap();
+    println!("{}", c.to_markdown());
+    assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
+    // perturbed composite: solid cap with a flat reference, randomly displaced vertices
+    let (s, reference) = capped_sphere(3, 0.6);
+    let x = perturbed(&flat(&s), 0.01, 17);
+    let pos: Vec<nalgebra::Vector3<f64>> = x
+        .chunks(3)
+        .map(|q| nalgebra::Vector3::new(q[0], q[1], q[2]))
+        .collect();
+    let s = mesh::Surface::new(pos, s.triangles().to_vec(), s.regions().to_vec()).unwrap();
+    let c = compare(
+        &s,
+        &reference,
+        &p,
+        "perturbed capped icosphere(3)",
+        &exe,
+        &work_dir("composite"),
+    )
+    .unwrap();
+    println!("{}", c.to_markdown());
+    assert!(c.rows.iter().all(|r| r.ours > 0.0));
+    assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
+}
