@@ -59,6 +59,7 @@
 // Index loops over small fixed-size blocks read more clearly than iterator chains here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod diagnostics;
 pub mod error;
 pub mod evolver;
 pub mod functional;

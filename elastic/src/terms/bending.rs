@@ -239,7 +239,7 @@ impl BendingEnergy {
         Ok(())
     }
 
-    /// Star areas `A_v` (sum of incident facet areas) from the last evaluation at `x`.
+    /// Star areas `A_v` (sum of incident facet areas) at `x`.
     pub fn star_areas(&self, x: &[f64], out: &mut [f64]) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         let mut s = self.lock();
