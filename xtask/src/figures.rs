@@ -11,6 +11,7 @@ use phase::{
 use crate::{
     error::XtaskError,
     output::{prepare_dir, write_atomic, Csv},
+    plot::{Chart, Draw, Figure, Series, PALETTE},
     report::Report,
 };
 
@@ -126,6 +127,48 @@ fn fig1b(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
         ]);
     }
     fits.write(&opts.out.join("fig1b_liquidus_fits.csv"))?;
+    let curve = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<(f64, f64)> {
+        (0..=n)
+            .map(|i| {
+                let t = lo + (hi - lo) * i as f64 / n as f64;
+                (f(t).unwrap_or(f64::NAN), t)
+            })
+            .collect()
+    };
+    Figure {
+        panels: vec![Chart {
+            title: "Figure 1B/S1: DOPC/DPPC liquidus (reconstructed table)".into(),
+            x_label: "DPPC mole fraction of the fluid, x_A".into(),
+            y_label: "temperature (°C)".into(),
+            series: vec![
+                Series {
+                    label: "table (reconstruction)".into(),
+                    points: table.points().iter().map(|p| (p.dppc_mole_fraction, p.t_liquidus_c)).collect(),
+                    color: PALETTE[6],
+                    draw: Draw::Markers,
+                },
+                Series {
+                    label: "monotone cubic (default)".into(),
+                    points: curve(&|t| mono.fluid_mole_fraction(t).ok()),
+                    color: PALETTE[0],
+                    draw: Draw::Line,
+                },
+                Series {
+                    label: "paper's 6th-order polynomial (valid part)".into(),
+                    points: curve(&|t| poly.fluid_mole_fraction(t).ok()),
+                    color: PALETTE[1],
+                    draw: Draw::Dashed,
+                },
+            ],
+            legend_lower_right: true,
+            ..Default::default()
+        }],
+        note: format!(
+            "The polynomial is not drawn below {:.1} °C, where it leaves 0..1 / stops being monotone.",
+            poly.diagnostics().valid_range_c.0
+        ),
+    }
+    .save(&opts.out.join("fig1b_liquidus"))?;
     let d = poly.diagnostics();
     report.section(
         "Liquidus fits (Figure 1B / S1)",
@@ -149,6 +192,7 @@ fn fig1b(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
 
 /// Figure 1C: φs(T) and A_eq(T) for 30/50/70 wt%, and the phase anchors of the paper.
 fn fig1c(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
+    let mut csv_rows: Vec<Vec<f64>> = Vec::new();
     let mut csv = Csv::new(&[
         "dppc_wt_percent",
         "temperature_c",
@@ -163,9 +207,49 @@ fn fig1c(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
             let phi = m.solid_area_fraction(t)?;
             let a = relative_equilibrium_area_equal_kappa(&m, t, 40.0, 0.005, 0.17)?;
             csv.row(&[w, t, phi, a]);
+            csv_rows.push(vec![w, t, phi, a]);
         }
     }
     csv.write(&opts.out.join("fig1c_phase.csv"))?;
+    let mut top = Chart {
+        title: "Figure 1C (top): equilibrium solid area fraction".into(),
+        x_label: "temperature (°C)".into(),
+        y_label: "solid area fraction φs".into(),
+        x_reversed: true,
+        ..Default::default()
+    };
+    let mut bottom = Chart {
+        title: "Figure 1C (bottom): zero-tension membrane area".into(),
+        x_label: "temperature (°C)".into(),
+        y_label: "A_eq(T) / A_eq(40 °C)".into(),
+        x_reversed: true,
+        ..Default::default()
+    };
+    for (k, &w) in COMPOSITIONS_WT.iter().enumerate() {
+        let rows: Vec<&[f64]> = csv_rows
+            .iter()
+            .filter(|r| r[0] == w)
+            .map(|r| r.as_slice())
+            .collect();
+        top.series.push(Series {
+            label: format!("{w:.0} wt% DPPC"),
+            points: rows.iter().map(|r| (r[1], r[2])).collect(),
+            color: PALETTE[k],
+            draw: Draw::Line,
+        });
+        bottom.series.push(Series {
+            label: format!("{w:.0} wt% DPPC"),
+            points: rows.iter().map(|r| (r[1], r[3])).collect(),
+            color: PALETTE[k],
+            draw: Draw::Line,
+        });
+    }
+    Figure {
+        panels: vec![top, bottom],
+        note: "Monotone liquidus on the reconstructed table; κ_F = κ_S = 0.005 /°C, ΔA = 0.17, y_A = 0.95, c = 46.4/69.6."
+            .into(),
+    }
+    .save(&opts.out.join("fig1c_phase"))?;
 
     let m50 = Membrane::from_mole_fraction(0.517)?;
     report.anchor(

@@ -6,6 +6,7 @@
 mod error;
 mod figures;
 mod output;
+mod plot;
 mod report;
 mod scene;
 

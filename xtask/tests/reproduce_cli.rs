@@ -22,6 +22,15 @@ fn reproduce_figures_writes_data_and_report() {
     let csv = std::fs::read_to_string(dir.join("fig1c_phase.csv")).unwrap();
     assert!(csv.starts_with("dppc_wt_percent,temperature_c,solid_area_fraction,equilibrium_area\n"));
     assert_eq!(csv.lines().count(), 1 + 3 * 361);
+    for stem in ["fig1b_liquidus", "fig1c_phase"] {
+        let png = std::fs::read(dir.join(format!("{stem}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG"), "{stem}.png is a PNG");
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.contains("temperature"),
+            "{stem}.svg has labels"
+        );
+    }
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     assert!(report.contains("x_A at 34 °C"));
     // No temporary files are left behind.

@@ -1,0 +1,264 @@
+//! Figures as SVG and PNG, with an embedded font (DejaVu Sans) so the images do not depend on the machine's
+//! fonts. Each chart is written atomically (temporary name, then rename).
+
+use std::path::Path;
+
+use plotters::{
+    coord::Shift,
+    prelude::*,
+    style::{register_font, FontStyle},
+};
+
+use crate::{error::XtaskError, output::write_atomic};
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// The colours used for successive series (colour-blind friendly, Okabe-Ito).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Draw {
+    /// A solid line.
+    Line,
+    /// A dashed line.
+    Dashed,
+    /// Markers only.
+    Markers,
+}
+
+/// One curve.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// (x, y) points; non-finite points are skipped (they break the line).
+    pub points: Vec<(f64, f64)>,
+    /// Colour.
+    pub color: RGBColor,
+    /// Line or markers.
+    pub draw: Draw,
+}
+
+/// One panel.
+#[derive(Debug, Clone, Default)]
+pub struct Chart {
+    /// Title above the panel.
+    pub title: String,
+    /// x-axis label with units.
+    pub x_label: String,
+    /// y-axis label with units.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Horizontal shaded bands (y0, y1, label), e.g. the lysis tension range.
+    pub bands: Vec<(f64, f64, String)>,
+    /// Reverse the x axis (cooling runs from right to left).
+    pub x_reversed: bool,
+    /// Fixed y range; computed from the data if `None`.
+    pub y_range: Option<(f64, f64)>,
+    /// Put the legend in the lower right corner instead of the upper right.
+    pub legend_lower_right: bool,
+}
+
+/// A figure of one or more panels side by side, with an optional note under them.
+#[derive(Debug, Clone, Default)]
+pub struct Figure {
+    /// The panels, left to right.
+    pub panels: Vec<Chart>,
+    /// A line of text at the bottom (e.g. "reduced resolution").
+    pub note: String,
+}
+
+fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in; failing to parse it is a build defect caught by the figure tests.
+        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+const PANEL_W: u32 = 640;
+const PANEL_H: u32 = 480;
+const NOTE_H: u32 = 36;
+
+impl Figure {
+    fn size(&self) -> (u32, u32) {
+        let n = self.panels.len().max(1) as u32;
+        (
+            PANEL_W * n,
+            PANEL_H + if self.note.is_empty() { 0 } else { NOTE_H },
+        )
+    }
+
+    /// Writes `stem.svg` and `stem.png`.
+    pub fn save(&self, stem: &Path) -> Result<(), XtaskError> {
+        ensure_font();
+        let size = self.size();
+        let err = |path: &Path, e: String| XtaskError::Io {
+            path: path.display().to_string(),
+            message: format!("cannot draw the figure: {e}"),
+        };
+        let svg_path = stem.with_extension("svg");
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            self.draw(&root).map_err(|e| err(&svg_path, e))?;
+            root.present().map_err(|e| err(&svg_path, e.to_string()))?;
+        }
+        write_atomic(&svg_path, svg.as_bytes())?;
+        let png_path = stem.with_extension("png");
+        let tmp = stem.with_extension(format!("tmp-{}.png", std::process::id()));
+        {
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            self.draw(&root).map_err(|e| err(&png_path, e))?;
+            root.present().map_err(|e| err(&png_path, e.to_string()))?;
+        }
+        std::fs::rename(&tmp, &png_path).map_err(|e| err(&png_path, e.to_string()))
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (plots, note) = if self.note.is_empty() {
+            (root.clone(), None)
+        } else {
+            let (a, b) = root.split_vertically(PANEL_H);
+            (a, Some(b))
+        };
+        let areas = plots.split_evenly((1, self.panels.len().max(1)));
+        for (chart, area) in self.panels.iter().zip(areas.iter()) {
+            chart.draw(area)?;
+        }
+        if let Some(n) = note {
+            n.draw_text(
+                &self.note,
+                &("sans-serif", 16).into_font().color(&RGBColor(90, 90, 90)),
+                (12, 8),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
+
+fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if lo.is_finite() {
+        let pad = if hi > lo {
+            0.04 * (hi - lo)
+        } else {
+            0.5 * lo.abs().max(1.0)
+        };
+        Some((lo - pad, hi + pad))
+    } else {
+        None
+    }
+}
+
+impl Chart {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let all = || self.series.iter().flat_map(|s| s.points.iter());
+        let (x0, x1) = bounds(all().map(|p| p.0)).unwrap_or((0.0, 1.0));
+        let (y0, y1) = self
+            .y_range
+            .or_else(|| {
+                bounds(
+                    all()
+                        .map(|p| p.1)
+                        .chain(self.bands.iter().flat_map(|b| [b.0, b.1])),
+                )
+            })
+            .unwrap_or((0.0, 1.0));
+        let x_range = if self.x_reversed { x1..x0 } else { x0..x1 };
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x_range, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e)?;
+        for (b0, b1, label) in &self.bands {
+            let fill = RGBColor(200, 200, 200).mix(0.45);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x0, *b0), (x1, *b1)],
+                    fill.filled(),
+                )))
+                .map_err(e)?
+                .label(label.as_str())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill.filled()));
+        }
+        for s in &self.series {
+            let color = s.color;
+            // Split at non-finite points so that gaps stay gaps.
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for &(x, y) in &s.points {
+                if x.is_finite() && y.is_finite() {
+                    runs.last_mut().expect("runs is never empty").push((x, y));
+                } else if !runs.last().expect("runs is never empty").is_empty() {
+                    runs.push(Vec::new());
+                }
+            }
+            let mut first = true;
+            for run in runs.into_iter().filter(|r| !r.is_empty()) {
+                let anno = match s.draw {
+                    Draw::Line => chart
+                        .draw_series(LineSeries::new(run, color.stroke_width(2)))
+                        .map_err(e)?,
+                    Draw::Dashed => chart
+                        .draw_series(DashedLineSeries::new(run, 8, 5, color.stroke_width(2)))
+                        .map_err(e)?,
+                    Draw::Markers => chart
+                        .draw_series(run.into_iter().map(|p| Circle::new(p, 4, color.filled())))
+                        .map_err(e)?,
+                };
+                if first && !s.label.is_empty() {
+                    let draw = s.draw;
+                    anno.label(s.label.as_str())
+                        .legend(move |(x, y)| match draw {
+                            Draw::Markers => Circle::new((x + 9, y), 4, color.filled()).into_dyn(),
+                            _ => PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                                .into_dyn(),
+                        });
+                    first = false;
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 14))
+            .position(if self.legend_lower_right {
+                SeriesLabelPosition::LowerRight
+            } else {
+                SeriesLabelPosition::UpperRight
+            })
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    }
+}
