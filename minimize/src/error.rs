@@ -1,0 +1,103 @@
+//! The one error type of the crate.
+
+use crate::solver::State;
+
+/// Everything that can go wrong when building or minimising a [`crate::Problem`].
+///
+/// Failures during a run keep the last accepted state ([`State`]), so a caller can
+/// inspect, restart from or write out the configuration at which the run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum MinimizeError {
+    /// An input is outside its valid range.
+    #[error("invalid {field} = {value}: {expected}")]
+    InvalidInput {
+        /// The offending field, in the caller's terms.
+        field: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// The valid range.
+        expected: &'static str,
+    },
+    /// A function's dimension or Hessian pattern disagrees with the problem.
+    #[error("function `{name}`: {reason}")]
+    BadFunction {
+        /// The name the function was registered with.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Energy, gradient, Hessian or constraint became NaN or infinite.
+    #[error("non-finite {what} at iteration {iteration}")]
+    NonFinite {
+        /// Which quantity was not finite.
+        what: &'static str,
+        /// Iteration at which it was seen.
+        iteration: usize,
+        /// Last accepted state.
+        last: Box<State>,
+    },
+    /// The constraints could not be brought back to tolerance.
+    #[error("constraint restoration failed: residual {residual:e} after {iterations} projections (tolerance {tolerance:e})")]
+    RestorationFailed {
+        /// Largest relative constraint residual reached.
+        residual: f64,
+        /// Projections tried.
+        iterations: usize,
+        /// Requested relative tolerance.
+        tolerance: f64,
+        /// Last accepted state.
+        last: Box<State>,
+    },
+    /// The shifted Hessian could not be factorised even at the largest shift.
+    #[error(
+        "Hessian factorisation failed at iteration {iteration} with shift {shift:e}: {reason}"
+    )]
+    Factorization {
+        /// Iteration at which it failed.
+        iteration: usize,
+        /// Largest shift tried.
+        shift: f64,
+        /// faer's message.
+        reason: String,
+        /// Last accepted state.
+        last: Box<State>,
+    },
+    /// The configuration became invalid (for a mesh: an inverted facet).
+    #[error("invalid configuration at iteration {iteration}: {reason}")]
+    Tangled {
+        /// Iteration at which it was seen.
+        iteration: usize,
+        /// The problem's explanation (for a mesh: which facet inverted).
+        reason: String,
+        /// Last accepted state.
+        last: Box<State>,
+    },
+    /// No convergence within the iteration budget.
+    #[error(
+        "no convergence in {iterations} iterations: step {step:e}, projected gradient {gradient:e}"
+    )]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Last Newton step (infinity norm).
+        step: f64,
+        /// Last projected gradient (infinity norm).
+        gradient: f64,
+        /// Last accepted state.
+        last: Box<State>,
+    },
+}
+
+impl MinimizeError {
+    /// The last accepted state, if the error happened during a run.
+    pub fn last_state(&self) -> Option<&State> {
+        match self {
+            Self::NonFinite { last, .. }
+            | Self::RestorationFailed { last, .. }
+            | Self::Factorization { last, .. }
+            | Self::Tangled { last, .. }
+            | Self::NotConverged { last, .. } => Some(last),
+            Self::InvalidInput { .. } | Self::BadFunction { .. } => None,
+        }
+    }
+}

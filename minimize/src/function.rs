@@ -1,0 +1,44 @@
+//! The abstraction every energy term and constraint is adapted to.
+
+/// A twice differentiable scalar function of all `dim()` coordinates, with its
+/// Hessian on a sparsity pattern that is fixed once (per mesh topology).
+///
+/// The pattern lists lower-triangle entries: `(i, j)` with the value meaning
+/// H\_ij (= H\_ji). An off-diagonal pair is given once, in either order; duplicates are
+/// allowed and summed (so a finite-element term can list each element's block as is).
+/// `hessian_values` writes one value per pattern entry, in pattern order.
+///
+/// Implement this for an energy term (bending, strain) or a global constraint
+/// (area, volume). Constraint gradients are dense; their Hessians are sparse.
+///
+/// ```
+/// use minimize::SmoothFunction;
+/// /// f(x) = ½ Σ x_i²
+/// struct HalfSquare(usize);
+/// impl SmoothFunction for HalfSquare {
+///     fn dim(&self) -> usize { self.0 }
+///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { (0..self.0).map(|i| (i, i)).collect() }
+///     fn value(&self, x: &[f64]) -> f64 { 0.5 * x.iter().map(|v| v * v).sum::<f64>() }
+///     fn gradient(&self, x: &[f64], g: &mut [f64]) { g.copy_from_slice(x) }
+///     fn hessian_values(&self, _x: &[f64], h: &mut [f64]) { h.fill(1.0) }
+/// }
+/// let f = HalfSquare(3);
+/// assert_eq!(f.value(&[1.0, 2.0, 2.0]), 4.5);
+/// ```
+pub trait SmoothFunction: Send + Sync {
+    /// Number of coordinates the function takes.
+    fn dim(&self) -> usize;
+    /// Lower-triangle Hessian entries; called once when a solver workspace is built.
+    fn hessian_pattern(&self) -> Vec<(usize, usize)>;
+    /// f(x).
+    fn value(&self, x: &[f64]) -> f64;
+    /// ∇f(x), overwriting `g` (length `dim()`).
+    fn gradient(&self, x: &[f64], g: &mut [f64]);
+    /// Hessian values at `x`, one per entry of [`Self::hessian_pattern`], overwriting `h`.
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]);
+    /// `Err(reason)` if `x` is not an admissible configuration (for a mesh: an
+    /// inverted or degenerate facet). The line search backs off from such points.
+    fn check(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}

@@ -1,0 +1,124 @@
+//! Gauge fixing of the rigid-body zero modes.
+//!
+//! Translations and rotations of the whole vesicle leave the energy and every
+//! constraint unchanged, so the Hessian has exact zero modes (three translations,
+//! three rotations in 3D; two and one in 2D). We remove them by holding a few
+//! coordinates fixed: the rigid orbit through x crosses the slice of fixed
+//! coordinates transversally when the rigid modes restricted to those coordinates
+//! form a nonsingular matrix, so the restricted problem has the same minima (up to a
+//! rigid motion) and no zero modes. The coordinates are chosen by greedy
+//! (column-pivoted Gram–Schmidt) selection, which keeps that matrix well conditioned.
+//! This keeps the Hessian sparse, unlike dense border rows for the modes.
+
+use crate::error::MinimizeError;
+
+/// The rigid-body modes at `positions` (`dim` = 2 or 3 coordinates per point):
+/// translations, then rotations about the centroid; each a vector of `positions.len()`.
+pub fn rigid_body_modes(positions: &[f64], dim: usize) -> Result<Vec<Vec<f64>>, MinimizeError> {
+    if dim != 2 && dim != 3 {
+        return Err(MinimizeError::InvalidInput {
+            field: "dim",
+            value: dim.to_string(),
+            expected: "2 or 3",
+        });
+    }
+    if positions.is_empty() || !positions.len().is_multiple_of(dim) {
+        return Err(MinimizeError::InvalidInput {
+            field: "positions length",
+            value: positions.len().to_string(),
+            expected: "a positive multiple of dim",
+        });
+    }
+    let np = positions.len() / dim;
+    let mut centroid = [0.0; 3];
+    for p in positions.chunks(dim) {
+        for k in 0..dim {
+            centroid[k] += p[k] / np as f64;
+        }
+    }
+    let mut modes = Vec::new();
+    for k in 0..dim {
+        let mut t = vec![0.0; positions.len()];
+        for i in 0..np {
+            t[i * dim + k] = 1.0;
+        }
+        modes.push(t);
+    }
+    let rel = |i: usize, k: usize| positions[i * dim + k] - centroid[k];
+    if dim == 2 {
+        let mut r = vec![0.0; positions.len()];
+        for i in 0..np {
+            r[i * 2] = -rel(i, 1);
+            r[i * 2 + 1] = rel(i, 0);
+        }
+        modes.push(r);
+    } else {
+        // ω × (p − c) for ω = e_x, e_y, e_z.
+        for axis in 0..3 {
+            let mut r = vec![0.0; positions.len()];
+            for i in 0..np {
+                let (x, y, z) = (rel(i, 0), rel(i, 1), rel(i, 2));
+                let v = match axis {
+                    0 => [0.0, -z, y],
+                    1 => [z, 0.0, -x],
+                    _ => [-y, x, 0.0],
+                };
+                r[i * 3..i * 3 + 3].copy_from_slice(&v);
+            }
+            modes.push(r);
+        }
+    }
+    Ok(modes)
+}
+
+/// Coordinates to fix so that no rigid motion is left (6 in 3D, 3 in 2D).
+///
+/// ```
+/// // A unit square in the plane: fixing 3 coordinates removes 2 translations + 1 rotation.
+/// let square = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
+/// let fixed = minimize::rigid_body_gauge(&square, 2).unwrap();
+/// assert_eq!(fixed.len(), 3);
+/// ```
+pub fn rigid_body_gauge(positions: &[f64], dim: usize) -> Result<Vec<usize>, MinimizeError> {
+    let modes = rigid_body_modes(positions, dim)?;
+    let k = modes.len();
+    // Rows of the n × k mode matrix; pick k rows greedily by residual norm.
+    let n = positions.len();
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    let mut chosen = Vec::new();
+    for _ in 0..k {
+        let mut best = (0.0, usize::MAX);
+        for i in 0..n {
+            if chosen.contains(&i) {
+                continue;
+            }
+            let mut r: Vec<f64> = modes.iter().map(|m| m[i]).collect();
+            for b in &basis {
+                let c: f64 = r.iter().zip(b).map(|(x, y)| x * y).sum();
+                r.iter_mut().zip(b).for_each(|(x, y)| *x -= c * y);
+            }
+            let norm: f64 = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if norm > best.0 {
+                best = (norm, i);
+            }
+        }
+        if best.1 == usize::MAX || best.0 < 1e-12 {
+            return Err(MinimizeError::InvalidInput {
+                field: "positions",
+                value: format!("{} points", n / dim),
+                expected: "points not all on a line (rigid modes must be independent)",
+            });
+        }
+        let i = best.1;
+        let mut r: Vec<f64> = modes.iter().map(|m| m[i]).collect();
+        for b in &basis {
+            let c: f64 = r.iter().zip(b).map(|(x, y)| x * y).sum();
+            r.iter_mut().zip(b).for_each(|(x, y)| *x -= c * y);
+        }
+        let norm: f64 = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        basis.push(r.into_iter().map(|v| v / norm).collect());
+        chosen.push(i);
+    }
+    chosen.sort_unstable();
+    Ok(chosen)
+}

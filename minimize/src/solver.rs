@@ -1,0 +1,959 @@
+//! The constrained Newton minimiser: feasible iterates (restoration after every
+//! step), trial-Cholesky inertia control, a projected-CG Newton step, an Armijo line
+//! search on the energy, and a projected-gradient fallback with automatic return
+//! to Newton.
+
+use std::time::Instant;
+
+use faer::Par;
+use nalgebra::DMatrix;
+
+use crate::assembly::{Assembly, Shape};
+use crate::dense::{axpy, dot, norm_inf, SymPinv};
+use crate::error::MinimizeError;
+use crate::factor::ShiftedCholesky;
+use crate::kkt::{Bordered, Ppcg};
+use crate::problem::Problem;
+
+/// Solver settings. Defaults follow the paper's criterion (Newton step below 1e-9).
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// Maximum number of iterations (Newton or gradient steps).
+    pub max_iterations: usize,
+    /// Converged when the full Newton step is below this (infinity norm, in the
+    /// coordinates' units; SI section 4: 1e-9 with R = 1).
+    pub step_tolerance: f64,
+    /// ... and the projected gradient ‖∇E + Cᵀν‖∞ is below this.
+    pub gradient_tolerance: f64,
+    /// Constraints are restored to this relative residual after every step.
+    pub constraint_tolerance: f64,
+    /// Maximum restoration projections per restoration.
+    pub max_restorations: usize,
+    /// Largest step in any coordinate (infinity norm); longer steps are scaled down.
+    pub max_step: f64,
+    /// Projected-CG iterations per Newton step.
+    pub max_cg_iterations: usize,
+    /// Relative tolerance of projected CG (on the square root of the Newton decrement).
+    pub cg_tolerance: f64,
+    /// Armijo sufficient-decrease constant.
+    pub armijo: f64,
+    /// Maximum halvings of the step in one line search.
+    pub max_backtracks: usize,
+    /// Smallest nonzero inertia-control shift, relative to max\_i H\_ii / M\_ii.
+    pub min_relative_shift: f64,
+    /// Parallelism of the sparse factorisation (use `Par::Seq` inside rayon sweeps).
+    pub par: Par,
+    /// Compute the lowest constrained eigenvalue at the end (saddle check).
+    pub saddle_check: bool,
+    /// Eigenvalues below `-saddle_tolerance` count as a saddle.
+    pub saddle_tolerance: f64,
+    /// Length (infinity norm) of the step along a negative eigenvector.
+    pub saddle_step: f64,
+    /// Maximum number of saddle escapes per run.
+    pub max_saddle_escapes: usize,
+    /// Lanczos iterations for the saddle check.
+    pub lanczos_steps: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            max_iterations: 200,
+            step_tolerance: 1e-9,
+            gradient_tolerance: 1e-6,
+            constraint_tolerance: 1e-12,
+            max_restorations: 30,
+            max_step: f64::INFINITY,
+            max_cg_iterations: 200,
+            cg_tolerance: 1e-10,
+            armijo: 1e-4,
+            max_backtracks: 40,
+            min_relative_shift: 1e-12,
+            par: Par::Seq,
+            saddle_check: true,
+            saddle_tolerance: 1e-8,
+            saddle_step: 1e-2,
+            max_saddle_escapes: 5,
+            lanczos_steps: 60,
+        }
+    }
+}
+
+impl Settings {
+    fn validate(&self) -> Result<(), MinimizeError> {
+        let positive = [
+            ("step_tolerance", self.step_tolerance),
+            ("gradient_tolerance", self.gradient_tolerance),
+            ("constraint_tolerance", self.constraint_tolerance),
+            ("max_step", self.max_step),
+            ("cg_tolerance", self.cg_tolerance),
+            ("min_relative_shift", self.min_relative_shift),
+            ("saddle_step", self.saddle_step),
+        ];
+        for (field, value) in positive {
+            if !(value > 0.0) {
+                return Err(MinimizeError::InvalidInput {
+                    field,
+                    value: value.to_string(),
+                    expected: "> 0",
+                });
+            }
+        }
+        if !(self.armijo > 0.0 && self.armijo < 0.5) {
+            return Err(MinimizeError::InvalidInput {
+                field: "armijo",
+                value: self.armijo.to_string(),
+                expected: "in (0, 0.5)",
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(MinimizeError::InvalidInput {
+                field: "max_iterations",
+                value: "0".into(),
+                expected: "at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A configuration with its energy, multipliers and residuals.
+#[derive(Debug, Clone)]
+pub struct State {
+    /// All coordinates.
+    pub x: Vec<f64>,
+    /// E(x).
+    pub energy: f64,
+    /// Lagrange multipliers ν of L = E + Σ ν\_k (c\_k − target\_k).
+    pub multipliers: Vec<f64>,
+    /// Iterations done when this state was accepted.
+    pub iteration: usize,
+    /// Last full Newton step (infinity norm).
+    pub step: f64,
+    /// Projected gradient ‖∇E + Cᵀν‖∞.
+    pub gradient: f64,
+    /// Largest relative constraint residual.
+    pub constraint_residual: f64,
+}
+
+/// What kind of step an iteration took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepKind {
+    /// Newton step (exact, or shifted if negative curvature was met).
+    Newton,
+    /// Projected-gradient fallback.
+    Gradient,
+    /// Step along a negative eigenvector of the constrained Hessian.
+    SaddleEscape,
+}
+
+/// One line of the per-iteration report passed to the observer.
+#[derive(Debug, Clone)]
+pub struct IterationRecord {
+    /// Iteration number (1-based).
+    pub iteration: usize,
+    /// Energy after the step.
+    pub energy: f64,
+    /// Full Newton step length (infinity norm) computed at this iteration.
+    pub newton_step: f64,
+    /// Accepted step length (infinity norm).
+    pub step: f64,
+    /// Line-search fraction of the step taken.
+    pub alpha: f64,
+    /// Projected gradient before the step (infinity norm).
+    pub gradient: f64,
+    /// Largest relative constraint residual after restoration.
+    pub constraint_residual: f64,
+    /// Inertia-control shift δ of H + δM.
+    pub shift: f64,
+    /// Factorisations tried (one per shift).
+    pub factorizations: usize,
+    /// Projected-CG iterations.
+    pub cg_iterations: usize,
+    /// Whether CG met negative curvature (the reduced Hessian is not positive definite).
+    pub negative_curvature: bool,
+    /// The kind of step.
+    pub kind: StepKind,
+    /// Seconds since the start of the run.
+    pub seconds: f64,
+}
+
+/// Result of a successful run.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The converged state.
+    pub state: State,
+    /// Total iterations.
+    pub iterations: usize,
+    /// Lowest eigenvalue of the Hessian of the Lagrangian on the constraint tangent
+    /// space (gauge removed), if the saddle check ran.
+    pub lowest_eigenvalue: Option<f64>,
+    /// Saddle escapes done.
+    pub saddle_escapes: usize,
+    /// Wall time in seconds.
+    pub seconds: f64,
+    /// Every iteration.
+    pub history: Vec<IterationRecord>,
+    /// Evaluation counts (energy values, gradients, Hessians, factorisations).
+    pub counts: Counts,
+    /// Nonzeros of the Cholesky factor (memory measure).
+    pub factor_nnz: usize,
+}
+
+/// Evaluation counters, for honest work-precision reports.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Counts {
+    /// Energy evaluations.
+    pub energies: usize,
+    /// Gradient evaluations.
+    pub gradients: usize,
+    /// Hessian assemblies.
+    pub hessians: usize,
+    /// Numeric Cholesky factorisations (successful or not).
+    pub factorizations: usize,
+    /// Triangular solves.
+    pub solves: usize,
+}
+
+/// A constrained Newton minimiser bound to one problem structure (dimension, terms,
+/// constraints, fixed coordinates). Built once; `minimize` may be called repeatedly
+/// (continuation in stiffness or targets reuses the symbolic factorisation).
+///
+/// ```
+/// use minimize::{Minimizer, Problem, Settings, SmoothFunction};
+/// /// ½‖x − a‖²
+/// struct Dist(Vec<f64>);
+/// impl SmoothFunction for Dist {
+///     fn dim(&self) -> usize { self.0.len() }
+///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { (0..self.0.len()).map(|i| (i, i)).collect() }
+///     fn value(&self, x: &[f64]) -> f64 { 0.5 * x.iter().zip(&self.0).map(|(x, a)| (x - a).powi(2)).sum::<f64>() }
+///     fn gradient(&self, x: &[f64], g: &mut [f64]) { for i in 0..x.len() { g[i] = x[i] - self.0[i] } }
+///     fn hessian_values(&self, _x: &[f64], h: &mut [f64]) { h.fill(1.0) }
+/// }
+/// /// Σ x_i
+/// struct Sum(usize);
+/// impl SmoothFunction for Sum {
+///     fn dim(&self) -> usize { self.0 }
+///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { vec![] }
+///     fn value(&self, x: &[f64]) -> f64 { x.iter().sum() }
+///     fn gradient(&self, _x: &[f64], g: &mut [f64]) { g.fill(1.0) }
+///     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+/// }
+/// // Closest point to (1, 2) on the line x + y = 0 is (−½, ½).
+/// let mut p = Problem::new(2).unwrap();
+/// p.add_term("distance", Box::new(Dist(vec![1.0, 2.0])), 1.0).unwrap();
+/// p.add_constraint("sum", Box::new(Sum(2)), 0.0).unwrap();
+/// let mut solver = Minimizer::new(&p, Settings::default()).unwrap();
+/// let out = solver.minimize(&p, &[0.0, 0.0]).unwrap();
+/// assert!((out.state.x[0] + 0.5).abs() < 1e-12 && (out.state.x[1] - 0.5).abs() < 1e-12);
+/// assert!(out.lowest_eigenvalue.unwrap() > 0.0);
+/// ```
+pub struct Minimizer {
+    pub(crate) assembly: Assembly,
+    pub(crate) factor: ShiftedCholesky,
+    pub(crate) bordered: Bordered,
+    ppcg: Ppcg,
+    pub(crate) settings: Settings,
+    pub(crate) h_values: Vec<f64>,
+    pub(crate) cons: Vec<Vec<f64>>,
+    g: Vec<f64>,
+    d: Vec<f64>,
+    residuals: Vec<f64>,
+    nu: Vec<f64>,
+    pub(crate) counts: Counts,
+    last_shift: f64,
+    pub(crate) factor_x: Vec<f64>,
+}
+
+impl std::fmt::Debug for Minimizer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Minimizer")
+            .field("free", &self.assembly.n())
+            .field("constraints", &self.cons.len())
+            .field("hessian_nnz", &self.assembly.pattern.nnz())
+            .field("factor", &self.factor)
+            .finish()
+    }
+}
+
+pub(crate) enum Failure {
+    Restoration(f64, usize),
+    Tangled(String),
+    NonFinite(&'static str),
+}
+
+impl Minimizer {
+    /// Builds the workspace: free-coordinate map, Hessian pattern, symbolic factorisation.
+    pub fn new(problem: &Problem, settings: Settings) -> Result<Self, MinimizeError> {
+        settings.validate()?;
+        let assembly = Assembly::new(problem)?;
+        let n = assembly.n();
+        let m = problem.constraints().len();
+        if m >= n {
+            return Err(MinimizeError::InvalidInput {
+                field: "constraints",
+                value: m.to_string(),
+                expected: "fewer than the free coordinates",
+            });
+        }
+        let factor =
+            ShiftedCholesky::new(assembly.pattern.clone(), settings.par).map_err(|reason| {
+                MinimizeError::BadFunction {
+                    name: "Hessian pattern".into(),
+                    reason,
+                }
+            })?;
+        let nnz = assembly.pattern.nnz();
+        Ok(Self {
+            assembly,
+            factor,
+            bordered: Bordered::new(m, n),
+            ppcg: Ppcg::new(m, n),
+            settings,
+            h_values: vec![0.0; nnz],
+            cons: vec![vec![0.0; n]; m],
+            g: vec![0.0; n],
+            d: vec![0.0; n],
+            residuals: vec![0.0; m],
+            nu: vec![0.0; m],
+            counts: Counts::default(),
+            last_shift: 0.0,
+            factor_x: Vec::new(),
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Changes the settings (tolerances, budgets) between runs.
+    pub fn set_settings(&mut self, settings: Settings) -> Result<(), MinimizeError> {
+        settings.validate()?;
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// Number of free coordinates.
+    pub fn free_dim(&self) -> usize {
+        self.assembly.n()
+    }
+
+    pub(crate) fn check_shape(&self, problem: &Problem, x: &[f64]) -> Result<(), MinimizeError> {
+        if Shape::of(problem) != self.assembly.shape {
+            return Err(MinimizeError::InvalidInput {
+                field: "problem",
+                value: format!("{problem:?}"),
+                expected: "the structure this Minimizer was built for",
+            });
+        }
+        if x.len() != problem.dim() {
+            return Err(MinimizeError::InvalidInput {
+                field: "x0 length",
+                value: x.len().to_string(),
+                expected: "equal to the problem dimension",
+            });
+        }
+        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+            return Err(MinimizeError::InvalidInput {
+                field: "x0",
+                value: v.to_string(),
+                expected: "finite coordinates",
+            });
+        }
+        Ok(())
+    }
+
+    fn energy(&mut self, problem: &Problem, x: &[f64]) -> f64 {
+        self.counts.energies += 1;
+        problem.energy(x)
+    }
+
+    /// Energy noise level: a few ulps of the sum of |term|.
+    fn energy_noise(problem: &Problem, x: &[f64]) -> f64 {
+        let s: f64 = problem
+            .terms()
+            .iter()
+            .map(|t| (t.weight * t.function.value(x)).abs())
+            .sum();
+        100.0 * f64::EPSILON * s.max(f64::MIN_POSITIVE)
+    }
+
+    /// Projects `x` back onto the constraint set: x ← x − M⁻¹Cᵀ(C M⁻¹ Cᵀ)⁺ r, with
+    /// fresh gradients each projection (Gauss–Newton, quadratically convergent),
+    /// until every relative residual is below the tolerance.
+    pub(crate) fn restore(&mut self, problem: &Problem, x: &mut [f64]) -> Result<usize, Failure> {
+        let m = problem.constraints().len();
+        if m == 0 {
+            return Ok(0);
+        }
+        let tol = self.settings.constraint_tolerance;
+        let mut best = f64::INFINITY;
+        for it in 0..=self.settings.max_restorations {
+            self.assembly
+                .constraint_residuals(problem, x, &mut self.residuals);
+            let rel = problem
+                .constraints()
+                .iter()
+                .zip(&self.residuals)
+                .map(|(c, r)| r.abs() / c.scale)
+                .fold(0.0, f64::max);
+            if !rel.is_finite() {
+                return Err(Failure::NonFinite("constraint value"));
+            }
+            best = best.min(rel);
+            if rel <= tol {
+                return Ok(it);
+            }
+            if it == self.settings.max_restorations {
+                break;
+            }
+            self.counts.gradients += 1;
+            self.assembly
+                .constraint_gradients(problem, x, &mut self.cons);
+            let metric = &self.assembly.metric;
+            let mut a = DMatrix::zeros(m, m);
+            for i in 0..m {
+                for j in 0..=i {
+                    let v: f64 = self.cons[i]
+                        .iter()
+                        .zip(&self.cons[j])
+                        .zip(metric)
+                        .map(|((a, b), w)| a * b / w)
+                        .sum();
+                    a[(i, j)] = v;
+                    a[(j, i)] = v;
+                }
+            }
+            let pinv = SymPinv::new(a, 1e-14);
+            let mut mu = vec![0.0; m];
+            pinv.solve(&self.residuals, &mut mu);
+            for (k, &i) in self.assembly.free.iter().enumerate() {
+                let mut s = 0.0;
+                for (row, mk) in self.cons.iter().zip(&mu) {
+                    s += row[k] * mk;
+                }
+                x[i] -= s / metric[k];
+            }
+        }
+        Err(Failure::Restoration(best, self.settings.max_restorations))
+    }
+
+    /// Least-squares multipliers ν = −(C M⁻¹ Cᵀ)⁺ C M⁻¹ g and the projected gradient
+    /// g + Cᵀν (written into `pg`).
+    pub(crate) fn multipliers(&self, g: &[f64], nu: &mut [f64], pg: &mut [f64]) {
+        let m = self.cons.len();
+        let metric = &self.assembly.metric;
+        let mut a = DMatrix::zeros(m, m);
+        let mut b = vec![0.0; m];
+        for i in 0..m {
+            for j in 0..=i {
+                let v: f64 = self.cons[i]
+                    .iter()
+                    .zip(&self.cons[j])
+                    .zip(metric)
+                    .map(|((a, b), w)| a * b / w)
+                    .sum();
+                a[(i, j)] = v;
+                a[(j, i)] = v;
+            }
+            b[i] = -self.cons[i]
+                .iter()
+                .zip(g)
+                .zip(metric)
+                .map(|((c, g), w)| c * g / w)
+                .sum::<f64>();
+        }
+        SymPinv::new(a, 1e-14).solve(&b, nu);
+        pg.copy_from_slice(g);
+        for (row, &v) in self.cons.iter().zip(nu.iter()) {
+            axpy(pg, v, row);
+        }
+    }
+
+    /// Inertia control: the first shift δ of the sequence
+    /// {δ\_last/4 (or 0), then ×10, …} — or, when `above` > 0 (the factor at shift
+    /// `above` was numerically unreliable), of {max(10·above, floor), ×10, …} — for
+    /// which H + δM has a Cholesky factor. Returns (δ, factorisations tried).
+    pub(crate) fn factor_with_shift(&mut self, above: f64) -> Result<(f64, usize), (f64, String)> {
+        let metric = &self.assembly.metric;
+        let scale = (0..self.assembly.n())
+            .map(|i| self.h_values[self.assembly.pattern.diag_slot(i)].abs() / metric[i])
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        let floor = self.settings.min_relative_shift * scale;
+        let mut shift = if above > 0.0 {
+            (10.0 * above).max(floor)
+        } else if self.last_shift / 4.0 >= floor {
+            self.last_shift / 4.0
+        } else {
+            0.0
+        };
+        let mut tries = 0;
+        let mut last_err = String::new();
+        while tries < 40 {
+            tries += 1;
+            self.counts.factorizations += 1;
+            match self.factor.factor(&self.h_values, metric, shift) {
+                Ok(()) => {
+                    self.last_shift = shift;
+                    return Ok((shift, tries));
+                }
+                Err(e) => last_err = e,
+            }
+            shift = if shift == 0.0 { floor } else { shift * 10.0 };
+            if shift > 1e8 * scale {
+                break;
+            }
+        }
+        Err((shift, last_err))
+    }
+
+    fn state(
+        &self,
+        x: &[f64],
+        energy: f64,
+        iteration: usize,
+        step: f64,
+        gradient: f64,
+        problem: &Problem,
+    ) -> State {
+        State {
+            x: x.to_vec(),
+            energy,
+            multipliers: self.nu.clone(),
+            iteration,
+            step,
+            gradient,
+            constraint_residual: problem.constraint_residual(x),
+        }
+    }
+
+    fn fail(&self, f: Failure, iteration: usize, last: State) -> MinimizeError {
+        let last = Box::new(last);
+        match f {
+            Failure::Restoration(residual, iterations) => MinimizeError::RestorationFailed {
+                residual,
+                iterations,
+                tolerance: self.settings.constraint_tolerance,
+                last,
+            },
+            Failure::Tangled(reason) => MinimizeError::Tangled {
+                iteration,
+                reason,
+                last,
+            },
+            Failure::NonFinite(what) => MinimizeError::NonFinite {
+                what,
+                iteration,
+                last,
+            },
+        }
+    }
+
+    /// Minimises from `x0` without reporting.
+    pub fn minimize(&mut self, problem: &Problem, x0: &[f64]) -> Result<Outcome, MinimizeError> {
+        self.minimize_with(problem, x0, &mut |_| {})
+    }
+
+    /// Minimises from `x0`, calling `observer` after every iteration.
+    pub fn minimize_with(
+        &mut self,
+        problem: &Problem,
+        x0: &[f64],
+        observer: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<Outcome, MinimizeError> {
+        self.check_shape(problem, x0)?;
+        let start = Instant::now();
+        self.counts = Counts::default();
+        let mut x = x0.to_vec();
+        let initial = State {
+            x: x.clone(),
+            energy: problem.energy(&x),
+            multipliers: vec![0.0; self.cons.len()],
+            iteration: 0,
+            step: f64::INFINITY,
+            gradient: f64::INFINITY,
+            constraint_residual: problem.constraint_residual(&x),
+        };
+        if let Err(f) = self.restore(problem, &mut x) {
+            return Err(self.fail(f, 0, initial));
+        }
+        if let Err(reason) = problem.check(&x) {
+            return Err(self.fail(Failure::Tangled(reason), 0, initial));
+        }
+        let mut history = Vec::new();
+        let mut iteration = 0;
+        let mut escapes = 0;
+        loop {
+            let state = self.run_newton(
+                problem,
+                &mut x,
+                &mut iteration,
+                &mut history,
+                start,
+                observer,
+            )?;
+            if !self.settings.saddle_check {
+                return Ok(self.outcome(state, None, escapes, start, history));
+            }
+            let pairs = self.lowest_eigenpairs_at_factor(problem, &state.x, 1)?;
+            let (lowest, vector) = pairs
+                .into_iter()
+                .next()
+                .map(|(l, v)| (l, Some(v)))
+                .unwrap_or((f64::INFINITY, None));
+            let scale = state.multipliers.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+            if lowest >= -self.settings.saddle_tolerance * scale
+                || escapes >= self.settings.max_saddle_escapes
+                || vector.is_none()
+            {
+                let lowest = lowest.is_finite().then_some(lowest);
+                return Ok(self.outcome(state, lowest, escapes, start, history));
+            }
+            // Saddle: step along the negative eigenvector (both signs), keep the lower.
+            escapes += 1;
+            let v = vector.expect("checked above");
+            let vmax = norm_inf(&v).max(f64::MIN_POSITIVE);
+            let mut best: Option<(f64, Vec<f64>)> = None;
+            for sign in [1.0, -1.0] {
+                let mut xt = state.x.clone();
+                self.assembly
+                    .axpy_full(&mut xt, sign * self.settings.saddle_step / vmax, &v);
+                if self.restore(problem, &mut xt).is_err() || problem.check(&xt).is_err() {
+                    continue;
+                }
+                let e = self.energy(problem, &xt);
+                if e.is_finite() && best.as_ref().is_none_or(|(b, _)| e < *b) {
+                    best = Some((e, xt));
+                }
+            }
+            let Some((e, xt)) = best else {
+                let lowest = Some(lowest);
+                return Ok(self.outcome(state, lowest, escapes, start, history));
+            };
+            x = xt;
+            iteration += 1;
+            let rec = IterationRecord {
+                iteration,
+                energy: e,
+                newton_step: 0.0,
+                step: self.settings.saddle_step,
+                alpha: 1.0,
+                gradient: state.gradient,
+                constraint_residual: problem.constraint_residual(&x),
+                shift: self.last_shift,
+                factorizations: 0,
+                cg_iterations: 0,
+                negative_curvature: true,
+                kind: StepKind::SaddleEscape,
+                seconds: start.elapsed().as_secs_f64(),
+            };
+            observer(&rec);
+            history.push(rec);
+        }
+    }
+
+    fn outcome(
+        &self,
+        state: State,
+        lowest: Option<f64>,
+        escapes: usize,
+        start: Instant,
+        history: Vec<IterationRecord>,
+    ) -> Outcome {
+        Outcome {
+            iterations: state.iteration,
+            state,
+            lowest_eigenvalue: lowest,
+            saddle_escapes: escapes,
+            seconds: start.elapsed().as_secs_f64(),
+            history,
+            counts: self.counts,
+            factor_nnz: self.factor.factor_nnz(),
+        }
+    }
+
+    /// Newton iterations from a feasible `x` until the step criterion holds.
+    fn run_newton(
+        &mut self,
+        problem: &Problem,
+        x: &mut Vec<f64>,
+        iteration: &mut usize,
+        history: &mut Vec<IterationRecord>,
+        start: Instant,
+        observer: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<State, MinimizeError> {
+        let n = self.assembly.n();
+        let mut pg = vec![0.0; n];
+        let mut energy = self.energy(problem, x);
+        let mut last = self.state(x, energy, *iteration, f64::INFINITY, f64::INFINITY, problem);
+        if !energy.is_finite() {
+            return Err(self.fail(Failure::NonFinite("energy"), *iteration, last));
+        }
+        let mut gradient_alpha: f64 = 1.0;
+        let mut stalls = 0;
+        let c_slack: Vec<f64> = problem
+            .constraints()
+            .iter()
+            .map(|c| c.scale * self.settings.constraint_tolerance)
+            .collect();
+        let mut g = std::mem::take(&mut self.g);
+        let mut d = std::mem::take(&mut self.d);
+        let result: Result<State, MinimizeError> = loop {
+            if *iteration >= self.settings.max_iterations {
+                break Err(MinimizeError::NotConverged {
+                    iterations: *iteration,
+                    step: last.step,
+                    gradient: last.gradient,
+                    last: Box::new(last),
+                });
+            }
+            *iteration += 1;
+            // Gradient, constraint gradients, multipliers, projected gradient.
+            self.counts.gradients += 1;
+            self.assembly.energy_gradient(problem, x, &mut g);
+            self.assembly
+                .constraint_gradients(problem, x, &mut self.cons);
+            self.assembly
+                .constraint_residuals(problem, x, &mut self.residuals);
+            if g.iter()
+                .chain(self.cons.iter().flatten())
+                .any(|v| !v.is_finite())
+            {
+                break Err(self.fail(Failure::NonFinite("gradient"), *iteration, last));
+            }
+            let mut nu = std::mem::take(&mut self.nu);
+            self.multipliers(&g, &mut nu, &mut pg);
+            self.nu = nu;
+            let gradient = norm_inf(&pg);
+            // Hessian of the Lagrangian and inertia control.
+            self.counts.hessians += 1;
+            let nu = self.nu.clone();
+            let mut hv = std::mem::take(&mut self.h_values);
+            self.assembly.lagrangian_hessian(problem, x, &nu, &mut hv);
+            self.h_values = hv;
+            if self.h_values.iter().any(|v| !v.is_finite()) {
+                break Err(self.fail(Failure::NonFinite("Hessian"), *iteration, last));
+            }
+            let mut kind = StepKind::Newton;
+            let mut info = None;
+            let mut shift = 0.0;
+            let mut factorizations = 0;
+            let mut above = 0.0;
+            loop {
+                match self.factor_with_shift(above) {
+                    Ok((s, tries)) => {
+                        shift = s;
+                        factorizations += tries;
+                    }
+                    Err((s, reason)) => {
+                        kind = StepKind::Gradient;
+                        if gradient_alpha == 0.0 {
+                            return Err(MinimizeError::Factorization {
+                                iteration: *iteration,
+                                shift: s,
+                                reason,
+                                last: Box::new(last),
+                            });
+                        }
+                        break;
+                    }
+                }
+                self.factor_x = x.clone();
+                self.bordered.prepare(&mut self.factor, &self.cons);
+                self.counts.solves += self.cons.len();
+                let s = self.ppcg.step(
+                    &self.assembly.pattern,
+                    &self.h_values,
+                    &mut self.factor,
+                    &mut self.bordered,
+                    &self.cons,
+                    &g,
+                    &self.residuals,
+                    self.settings.max_cg_iterations,
+                    self.settings.cg_tolerance,
+                    1e-2 * self.settings.step_tolerance,
+                    &c_slack,
+                    &mut d,
+                );
+                self.counts.solves += 2 + s.cg_iterations;
+                info = Some(s);
+                if s.reliable {
+                    break;
+                }
+                // The factor was too close to singular along a constraint direction
+                // for the bordered solve (cancellation): raise the shift.
+                above = shift.max(f64::MIN_POSITIVE);
+            }
+            let newton_step = if kind == StepKind::Newton && d.iter().all(|v| v.is_finite()) {
+                norm_inf(&d)
+            } else {
+                f64::NAN
+            };
+            if newton_step <= self.settings.step_tolerance
+                && gradient <= self.settings.gradient_tolerance
+            {
+                // Converged: take the (tiny) final step and stop.
+                let mut xt = x.clone();
+                self.assembly.axpy_full(&mut xt, 1.0, &d);
+                if self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok() {
+                    let et = self.energy(problem, &xt);
+                    if et.is_finite() && et <= energy + Self::energy_noise(problem, x) {
+                        *x = xt;
+                        energy = et;
+                    }
+                }
+                let state = self.state(x, energy, *iteration, newton_step, gradient, problem);
+                let rec = self.record(
+                    &state,
+                    newton_step,
+                    newton_step,
+                    1.0,
+                    shift,
+                    factorizations,
+                    info,
+                    kind,
+                    start,
+                );
+                observer(&rec);
+                history.push(rec);
+                break Ok(state);
+            }
+            // The energy's slope along d on the constraint manifold is the
+            // Lagrangian's, pgᵀd (the constraint-correction part of d is restoration).
+            if kind == StepKind::Newton && !(dot(&pg, &d) < 0.0) {
+                kind = StepKind::Gradient;
+            }
+            // Line search (Newton, else projected gradient).
+            let mut accepted = None;
+            if kind == StepKind::Newton {
+                accepted = self.line_search(problem, x, energy, &pg, &d, 1.0, true)?;
+                if accepted.is_none() {
+                    kind = StepKind::Gradient;
+                }
+            }
+            if kind == StepKind::Gradient {
+                for (di, pgi) in d.iter_mut().zip(&pg) {
+                    *di = -pgi;
+                }
+                for (di, w) in d.iter_mut().zip(&self.assembly.metric) {
+                    *di /= w;
+                }
+                let alpha0 = (gradient_alpha * 4.0).min(1e6);
+                accepted = self.line_search(problem, x, energy, &pg, &d, alpha0, false)?;
+                gradient_alpha = accepted
+                    .as_ref()
+                    .map_or(0.0, |a: &(f64, Vec<f64>, f64)| a.0);
+            }
+            let Some((alpha, xt, et)) = accepted else {
+                stalls += 1;
+                if stalls >= 2 {
+                    break Err(MinimizeError::NotConverged {
+                        iterations: *iteration,
+                        step: newton_step,
+                        gradient,
+                        last: Box::new(last),
+                    });
+                }
+                continue;
+            };
+            stalls = 0;
+            let step = alpha * norm_inf(&d);
+            *x = xt;
+            energy = et;
+            let state = self.state(x, energy, *iteration, newton_step, gradient, problem);
+            let rec = self.record(
+                &state,
+                newton_step,
+                step,
+                alpha,
+                shift,
+                factorizations,
+                info,
+                kind,
+                start,
+            );
+            observer(&rec);
+            history.push(rec);
+            last = state;
+        };
+        self.g = g;
+        self.d = d;
+        result
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &self,
+        state: &State,
+        newton_step: f64,
+        step: f64,
+        alpha: f64,
+        shift: f64,
+        factorizations: usize,
+        info: Option<crate::kkt::StepInfo>,
+        kind: StepKind,
+        start: Instant,
+    ) -> IterationRecord {
+        IterationRecord {
+            iteration: state.iteration,
+            energy: state.energy,
+            newton_step,
+            step,
+            alpha,
+            gradient: state.gradient,
+            constraint_residual: state.constraint_residual,
+            shift,
+            factorizations,
+            cg_iterations: info.map_or(0, |i| i.cg_iterations),
+            negative_curvature: info.is_some_and(|i| i.negative_curvature),
+            kind,
+            seconds: start.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// Backtracking Armijo search on E over restored trial points x(α) = R(x + αd),
+    /// with slope pgᵀd (projected gradient). With `tolerate_noise`, a decrease lost
+    /// in the rounding noise of E is accepted (Newton steps at the noise floor).
+    /// `Ok(None)` if no acceptable step was found.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn line_search(
+        &mut self,
+        problem: &Problem,
+        x: &[f64],
+        energy: f64,
+        pg: &[f64],
+        d: &[f64],
+        alpha0: f64,
+        tolerate_noise: bool,
+    ) -> Result<Option<(f64, Vec<f64>, f64)>, MinimizeError> {
+        let slope = dot(pg, d);
+        if !(slope < 0.0) {
+            return Ok(None);
+        }
+        let dmax = norm_inf(d);
+        let mut alpha = alpha0.min(self.settings.max_step / dmax.max(f64::MIN_POSITIVE));
+        let noise = if tolerate_noise {
+            Self::energy_noise(problem, x)
+        } else {
+            0.0
+        };
+        for _ in 0..=self.settings.max_backtracks {
+            let mut xt = x.to_vec();
+            self.assembly.axpy_full(&mut xt, alpha, d);
+            let ok = self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok();
+            if ok {
+                let et = self.energy(problem, &xt);
+                if et.is_finite() && et <= energy + self.settings.armijo * alpha * slope + noise {
+                    return Ok(Some((alpha, xt, et)));
+                }
+            }
+            alpha *= 0.5;
+            if alpha * dmax < f64::EPSILON * norm_inf(x).max(1.0) {
+                break;
+            }
+        }
+        Ok(None)
+    }
+}

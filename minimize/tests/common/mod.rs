@@ -1,0 +1,524 @@
+//! Synthetic problems with known answers, shared by the integration tests.
+#![allow(dead_code)]
+
+use minimize::SmoothFunction;
+
+/// ½ xᵀAx − bᵀx with A given by lower-triangle triplets.
+pub struct Quadratic {
+    pub n: usize,
+    pub entries: Vec<(usize, usize, f64)>,
+    pub b: Vec<f64>,
+}
+
+impl Quadratic {
+    pub fn matvec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        for &(i, j, v) in &self.entries {
+            y[i] += v * x[j];
+            if i != j {
+                y[j] += v * x[i];
+            }
+        }
+        y
+    }
+    pub fn dense(&self) -> nalgebra::DMatrix<f64> {
+        let mut a = nalgebra::DMatrix::zeros(self.n, self.n);
+        for &(i, j, v) in &self.entries {
+            a[(i, j)] += v;
+            if i != j {
+                a[(j, i)] += v;
+            }
+        }
+        a
+    }
+}
+
+impl SmoothFunction for Quadratic {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        self.entries.iter().map(|&(i, j, _)| (i, j)).collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let ax = self.matvec(x);
+        0.5 * ax.iter().zip(x).map(|(a, x)| a * x).sum::<f64>()
+            - self.b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        let ax = self.matvec(x);
+        for i in 0..self.n {
+            g[i] = ax[i] - self.b[i];
+        }
+    }
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+        for (h, e) in h.iter_mut().zip(&self.entries) {
+            *h = e.2;
+        }
+    }
+}
+
+/// aᵀx (a linear constraint with a dense gradient).
+pub struct Linear(pub Vec<f64>);
+
+impl SmoothFunction for Linear {
+    fn dim(&self) -> usize {
+        self.0.len()
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        Vec::new()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.0.iter().zip(x).map(|(a, x)| a * x).sum()
+    }
+    fn gradient(&self, _x: &[f64], g: &mut [f64]) {
+        g.copy_from_slice(&self.0);
+    }
+    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+}
+
+/// Σ x_i² (a sphere constraint).
+pub struct SquaredNorm(pub usize);
+
+impl SmoothFunction for SquaredNorm {
+    fn dim(&self) -> usize {
+        self.0
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        (0..self.0).map(|i| (i, i)).collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        x.iter().map(|v| v * v).sum()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        for i in 0..self.0 {
+            g[i] = 2.0 * x[i];
+        }
+    }
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+        h.fill(2.0);
+    }
+}
+
+/// Extended Rosenbrock Σ_pairs 100 (x₂ᵢ₊₁ − x₂ᵢ²)² + (1 − x₂ᵢ)²: unique minimum 0 at all ones.
+pub struct ExtendedRosenbrock(pub usize);
+
+impl SmoothFunction for ExtendedRosenbrock {
+    fn dim(&self) -> usize {
+        self.0
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        (0..self.0 / 2)
+            .flat_map(|k| [(2 * k, 2 * k), (2 * k + 1, 2 * k), (2 * k + 1, 2 * k + 1)])
+            .collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        (0..self.0 / 2)
+            .map(|k| {
+                let (a, b) = (x[2 * k], x[2 * k + 1]);
+                100.0 * (b - a * a).powi(2) + (1.0 - a).powi(2)
+            })
+            .sum()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        for k in 0..self.0 / 2 {
+            let (a, b) = (x[2 * k], x[2 * k + 1]);
+            g[2 * k] = -400.0 * a * (b - a * a) - 2.0 * (1.0 - a);
+            g[2 * k + 1] = 200.0 * (b - a * a);
+        }
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        for k in 0..self.0 / 2 {
+            let (a, b) = (x[2 * k], x[2 * k + 1]);
+            h[3 * k] = 1200.0 * a * a - 400.0 * b + 2.0;
+            h[3 * k + 1] = -400.0 * a;
+            h[3 * k + 2] = 200.0;
+        }
+    }
+}
+
+/// Σ |p_{i+1} − p_i|² around a closed polygon in the plane (x = [x0, y0, x1, y1, …]).
+pub struct PolygonSprings(pub usize);
+
+impl SmoothFunction for PolygonSprings {
+    fn dim(&self) -> usize {
+        2 * self.0
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let n = self.0;
+        (0..n)
+            .flat_map(|i| {
+                let j = (i + 1) % n;
+                (0..2).flat_map(move |c| {
+                    [
+                        (2 * i + c, 2 * i + c),
+                        (2 * j + c, 2 * j + c),
+                        (2 * j + c, 2 * i + c),
+                    ]
+                })
+            })
+            .collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let n = self.0;
+        (0..n)
+            .map(|i| {
+                let j = (i + 1) % n;
+                (x[2 * j] - x[2 * i]).powi(2) + (x[2 * j + 1] - x[2 * i + 1]).powi(2)
+            })
+            .sum()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+        let n = self.0;
+        for i in 0..n {
+            let j = (i + 1) % n;
+            for c in 0..2 {
+                let d = x[2 * j + c] - x[2 * i + c];
+                g[2 * j + c] += 2.0 * d;
+                g[2 * i + c] -= 2.0 * d;
+            }
+        }
+    }
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+        for k in 0..h.len() / 3 {
+            h[3 * k] = 2.0;
+            h[3 * k + 1] = 2.0;
+            h[3 * k + 2] = -2.0;
+        }
+    }
+}
+
+/// Signed polygon area ½ Σ (x_i y_{i+1} − x_{i+1} y_i) (shoelace).
+pub struct PolygonArea(pub usize);
+
+impl SmoothFunction for PolygonArea {
+    fn dim(&self) -> usize {
+        2 * self.0
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let n = self.0;
+        (0..n)
+            .flat_map(|i| {
+                let j = (i + 1) % n;
+                [(2 * i, 2 * j + 1), (2 * j, 2 * i + 1)]
+            })
+            .collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let n = self.0;
+        0.5 * (0..n)
+            .map(|i| {
+                let j = (i + 1) % n;
+                x[2 * i] * x[2 * j + 1] - x[2 * j] * x[2 * i + 1]
+            })
+            .sum::<f64>()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+        let n = self.0;
+        for i in 0..n {
+            let j = (i + 1) % n;
+            g[2 * i] += 0.5 * x[2 * j + 1];
+            g[2 * j + 1] += 0.5 * x[2 * i];
+            g[2 * j] -= 0.5 * x[2 * i + 1];
+            g[2 * i + 1] -= 0.5 * x[2 * j];
+        }
+    }
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+        for k in 0..h.len() / 2 {
+            h[2 * k] = 0.5;
+            h[2 * k + 1] = -0.5;
+        }
+    }
+}
+
+/// Regular icosahedron: 12 vertices (circumradius 1) and 20 faces, outward oriented.
+pub fn icosahedron() -> (Vec<f64>, Vec<[usize; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let raw = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ];
+    let s = (1.0 + t * t).sqrt();
+    let x = raw.iter().flat_map(|p| p.map(|c| c / s)).collect();
+    let faces = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    (x, faces)
+}
+
+/// The edges of a triangle list.
+pub fn edges(faces: &[[usize; 3]]) -> Vec<(usize, usize)> {
+    let mut e: Vec<(usize, usize)> = faces
+        .iter()
+        .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
+        .map(|(a, b)| (a.min(b), a.max(b)))
+        .collect();
+    e.sort_unstable();
+    e.dedup();
+    e
+}
+
+/// Σ_e k (|e| − L)² in 3D: invariant under rigid motions (six exact zero modes).
+pub struct SpringNetwork {
+    pub dim: usize,
+    pub edges: Vec<(usize, usize)>,
+    pub rest: f64,
+}
+
+impl SmoothFunction for SpringNetwork {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut p = Vec::new();
+        for &(a, b) in &self.edges {
+            let idx = [3 * a, 3 * a + 1, 3 * a + 2, 3 * b, 3 * b + 1, 3 * b + 2];
+            for r in 0..6 {
+                for c in 0..=r {
+                    p.push((idx[r], idx[c]));
+                }
+            }
+        }
+        p
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.edges
+            .iter()
+            .map(|&(a, b)| {
+                let l = (0..3)
+                    .map(|c| (x[3 * b + c] - x[3 * a + c]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                (l - self.rest).powi(2)
+            })
+            .sum()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+        for &(a, b) in &self.edges {
+            let d: Vec<f64> = (0..3).map(|c| x[3 * b + c] - x[3 * a + c]).collect();
+            let l = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let f = 2.0 * (l - self.rest) / l;
+            for c in 0..3 {
+                g[3 * b + c] += f * d[c];
+                g[3 * a + c] -= f * d[c];
+            }
+        }
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        let mut k = 0;
+        for &(a, b) in &self.edges {
+            let d: Vec<f64> = (0..3).map(|c| x[3 * b + c] - x[3 * a + c]).collect();
+            let l = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+            // ∂²/∂d² of (l − L)² = 2 [ (d dᵀ)/l² + (l − L)/l (I − d dᵀ/l²) ]
+            let mut blk = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let dd = d[i] * d[j] / (l * l);
+                    let id = if i == j { 1.0 } else { 0.0 };
+                    blk[i][j] = 2.0 * (dd + (l - self.rest) / l * (id - dd));
+                }
+            }
+            for r in 0..6 {
+                for c in 0..=r {
+                    let s = if (r < 3) == (c < 3) { 1.0 } else { -1.0 };
+                    h[k] = s * blk[r % 3][c % 3];
+                    k += 1;
+                }
+            }
+        }
+    }
+}
+
+/// Enclosed volume of a closed oriented triangle mesh, V = (1/6) Σ p0 · (p1 × p2).
+pub struct EnclosedVolume {
+    pub dim: usize,
+    pub faces: Vec<[usize; 3]>,
+}
+
+impl SmoothFunction for EnclosedVolume {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut p = Vec::new();
+        for f in &self.faces {
+            for a in 0..3 {
+                for b in 0..3 {
+                    if a == b {
+                        continue;
+                    }
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            if i != j && 3 * f[a] + i > 3 * f[b] + j {
+                                p.push((3 * f[a] + i, 3 * f[b] + j));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        p
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.faces
+            .iter()
+            .map(|f| {
+                let p = |k: usize| [x[3 * f[k]], x[3 * f[k] + 1], x[3 * f[k] + 2]];
+                let (a, b, c) = (p(0), p(1), p(2));
+                a[0] * (b[1] * c[2] - b[2] * c[1])
+                    + a[1] * (b[2] * c[0] - b[0] * c[2])
+                    + a[2] * (b[0] * c[1] - b[1] * c[0])
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+        for f in &self.faces {
+            for k in 0..3 {
+                let (u, v) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                let p = |i: usize| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];
+                let (b, c) = (p(u), p(v));
+                let cr = [
+                    b[1] * c[2] - b[2] * c[1],
+                    b[2] * c[0] - b[0] * c[2],
+                    b[0] * c[1] - b[1] * c[0],
+                ];
+                for i in 0..3 {
+                    g[3 * f[k] + i] += cr[i] / 6.0;
+                }
+            }
+        }
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        // ∂²V/∂a_i ∂b_j = (1/6) ε_ijk c_k for the face (a, b, c) in cyclic order.
+        let eps = |i: usize, j: usize, k: usize| -> f64 {
+            match (i, j, k) {
+                (0, 1, 2) | (1, 2, 0) | (2, 0, 1) => 1.0,
+                (0, 2, 1) | (2, 1, 0) | (1, 0, 2) => -1.0,
+                _ => 0.0,
+            }
+        };
+        let mut n = 0;
+        for f in &self.faces {
+            for a in 0..3 {
+                for b in 0..3 {
+                    if a == b {
+                        continue;
+                    }
+                    // the third vertex and the orientation sign of (a, b, c)
+                    let c = 3 - a - b;
+                    let sign = if (b + 3 - a) % 3 == 1 { 1.0 } else { -1.0 };
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            if i != j && 3 * f[a] + i > 3 * f[b] + j {
+                                let k = 3 - i - j;
+                                h[n] = sign * eps(i, j, k) * x[3 * f[c] + k] / 6.0;
+                                n += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// x² − y² + y⁴ + z²: a saddle at the origin, minima at y = ±1/√2 with value −¼.
+pub struct SaddleFunction;
+
+impl SmoothFunction for SaddleFunction {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0), (1, 1), (2, 2)]
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        x[0] * x[0] - x[1] * x[1] + x[1].powi(4) + x[2] * x[2]
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g[0] = 2.0 * x[0];
+        g[1] = -2.0 * x[1] + 4.0 * x[1].powi(3);
+        g[2] = 2.0 * x[2];
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        h[0] = 2.0;
+        h[1] = -2.0 + 12.0 * x[1] * x[1];
+        h[2] = 2.0;
+    }
+}
+
+/// Checks a function's gradient and Hessian against central differences.
+pub fn check_derivatives(f: &dyn SmoothFunction, x: &[f64], tol: f64) {
+    let n = f.dim();
+    let h = 1e-6;
+    let mut g = vec![0.0; n];
+    f.gradient(x, &mut g);
+    let pattern = f.hessian_pattern();
+    let mut vals = vec![0.0; pattern.len()];
+    f.hessian_values(x, &mut vals);
+    let mut dense = vec![vec![0.0; n]; n];
+    for (&(i, j), v) in pattern.iter().zip(&vals) {
+        dense[i][j] += v;
+        if i != j {
+            dense[j][i] += v;
+        }
+    }
+    for i in 0..n {
+        let mut xp = x.to_vec();
+        let mut xm = x.to_vec();
+        xp[i] += h;
+        xm[i] -= h;
+        let fd = (f.value(&xp) - f.value(&xm)) / (2.0 * h);
+        assert!(
+            (fd - g[i]).abs() < tol * (1.0 + g[i].abs()),
+            "gradient {i}: fd {fd} vs {}",
+            g[i]
+        );
+        let mut gp = vec![0.0; n];
+        let mut gm = vec![0.0; n];
+        f.gradient(&xp, &mut gp);
+        f.gradient(&xm, &mut gm);
+        for j in 0..n {
+            let fd = (gp[j] - gm[j]) / (2.0 * h);
+            assert!(
+                (fd - dense[j][i]).abs() < tol * (1.0 + fd.abs()),
+                "Hessian ({j},{i}): fd {fd} vs {}",
+                dense[j][i]
+            );
+        }
+    }
+}
