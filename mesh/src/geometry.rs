@@ -320,3 +320,12 @@ pub fn boundary_length(positions: &[Vector3<f64>], topo: &Topology) -> f64 {
         .map(|&[a, b]| (positions[b as usize] - positions[a as usize]).norm())
         .sum()
 }
+
+/// Surface Evolver form factors `[s11, s12, s22]` of facet `t = (v1, v2, v3)`: the Gram matrix
+/// of its sides, `s11 = |v2 − v1|²`, `s12 = (v2 − v1)·(v3 − v1)`, `s22 = |v3 − v1|²`
+/// (the unstrained metric of method `linear_elastic`).
+pub fn form_factors(positions: &[Vector3<f64>], t: [u32; 3]) -> [f64; 3] {
+    let (a, b, c) = p3(positions, t);
+    let (u, w) = (b - a, c - a);
+    [u.dot(&u), u.dot(&w), w.dot(&w)]
+}
