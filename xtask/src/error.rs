@@ -37,6 +37,9 @@ pub enum XtaskError {
     /// The command line is wrong.
     #[error("{0}")]
     Usage(String),
+    /// A computation failed (solver error).
+    #[error("computation failed: {0}")]
+    Compute(String),
     /// A computation in the phase layer failed.
     #[error(transparent)]
     Phase(#[from] phase::PhaseError),
@@ -47,7 +50,7 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Schema { .. } | XtaskError::Invalid { .. } | XtaskError::Usage(_) => 2,
-            XtaskError::Io { .. } | XtaskError::Phase(_) => 1,
+            XtaskError::Io { .. } | XtaskError::Phase(_) | XtaskError::Compute(_) => 1,
         }
     }
 }

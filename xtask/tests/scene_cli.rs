@@ -175,3 +175,89 @@ fn unknown_liquidus_model_is_rejected() {
         &["unknown variant `spline`", "monotone", "paper-polynomial"],
     );
 }
+
+/// The tension stage: JSON keys of the issue, k'' of eq 6 for 30 µm, and the history rows.
+#[test]
+fn tension_scene_reports_the_required_keys() {
+    let out = xtask()
+        .arg(scenes_dir().join("figure5-30um-30wt.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = &v["tension"];
+    for key in [
+        "k_double_prime_per_s",
+        "liquidus_entry_temperature_c",
+        "tension_at_entry_mn_per_m",
+        "peak_tension_mn_per_m",
+        "peak_temperature_c",
+        "final_tension_mn_per_m",
+        "max_tension_mn_per_m",
+        "delta_t_max_eq7_k",
+        "tau_max_eq9_mn_per_m",
+        "steps",
+        "rhs_evaluations",
+        "history",
+    ] {
+        assert!(t.get(key).is_some(), "missing `{key}` in {t}");
+    }
+    // Eq 6: k'' = 0.0013 /s for D = 30 µm (paper's digits).
+    assert!((t["k_double_prime_per_s"].as_f64().unwrap() - 0.0013).abs() < 5e-5);
+    let rows = t["history"].as_array().unwrap();
+    assert!(rows.len() >= 91);
+    for key in [
+        "time_s",
+        "temperature_c",
+        "solid_area_fraction",
+        "tension_mn_per_m",
+    ] {
+        assert!(rows[1].get(key).is_some(), "history row lacks `{key}`");
+    }
+    // The phase stage was not asked for and did not run.
+    assert!(v.get("phase").is_none());
+}
+
+#[test]
+fn bad_tension_inputs_are_rejected() {
+    let base = "[membrane]\ndppc_wt_percent = 50.0\n";
+    let cases: [(&str, &[&str]); 7] = [
+        (
+            "[vesicle]\ndiameter_um = -5.0\n[cooling]\n",
+            &["vesicle.diameter_um", "-5", "(0, 10000]"],
+        ),
+        (
+            "[cooling]\nrate_c_per_min = 0.3\n",
+            &["vesicle.diameter_um", "missing"],
+        ),
+        (
+            "[vesicle]\ndiameter_um = 30.0\n[cooling]\nend_c = 25.0\nhold_c = 38.0\n",
+            &["cooling.hold_c", "not both"],
+        ),
+        (
+            "[vesicle]\ndiameter_um = 30.0\n[cooling]\nend_c = 45.0\n",
+            &["cooling.end_c", "below cooling.start_c"],
+        ),
+        (
+            "[vesicle]\ndiameter_um = 30.0\n[cooling]\nrate_c_per_min = 0.0\n",
+            &["cooling.rate_c_per_min", "(0, 1000)"],
+        ),
+        (
+            "[vesicle]\ndiameter_um = 30.0\n[tension]\nmethod = \"euler\"\n",
+            &["tension.method", "rodas4"],
+        ),
+        (
+            "[vesicle]\ndiameter_um = 30.0\n[tension]\nrtol = 1.0\n",
+            &["tension.rtol", "[0.0000000000001, 0.01]"],
+        ),
+    ];
+    for (i, (extra, needles)) in cases.iter().enumerate() {
+        let out = run_text(&format!("bad-tension-{i}.toml"), &format!("{base}{extra}"));
+        assert_bad(&out, needles);
+    }
+}

@@ -20,6 +20,7 @@
 
 mod membrane;
 mod phase_stage;
+mod tension_stage;
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +30,7 @@ use crate::error::XtaskError;
 
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
+pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
 
 /// A whole scene file.
 #[derive(Debug, Clone, Deserialize)]
@@ -38,6 +40,14 @@ pub struct Scene {
     pub membrane: MembraneSection,
     /// Phase-diagram quantities at a list of temperatures.
     pub phase: Option<PhaseSection>,
+    /// The vesicle (diameter for the tension stage).
+    pub vesicle: Option<VesicleSection>,
+    /// The cooling program; its presence runs the tension stage.
+    pub cooling: Option<CoolingSection>,
+    /// Tension solver options; its presence runs the tension stage.
+    pub tension: Option<TensionSection>,
+    /// Overrides of the physical properties of Table 1.
+    pub properties: Option<PropertiesSection>,
 }
 
 /// A scene with the file it came from (for error messages and relative paths).
@@ -57,6 +67,9 @@ pub struct SceneOutput {
     /// The `[phase]` stage.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub phase: Option<PhaseOutput>,
+    /// The tension stage (`[cooling]` or `[tension]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tension: Option<tension::TensionSummary>,
 }
 
 /// Reads and parses a scene file; schema errors carry the TOML line and column.
@@ -87,11 +100,40 @@ pub fn parse(text: &str, file: &str, dir: PathBuf) -> Result<LoadedScene, XtaskE
 pub fn run(loaded: &LoadedScene) -> Result<SceneOutput, XtaskError> {
     let ctx = Ctx { file: &loaded.file };
     let membrane = loaded.scene.membrane.build(&ctx, &loaded.dir)?;
+    if loaded.scene.vesicle.is_some()
+        && loaded.scene.cooling.is_none()
+        && loaded.scene.tension.is_none()
+    {
+        return Err(ctx.invalid(
+            "vesicle",
+            "given",
+            "no stage uses it: add a `[cooling]` or `[tension]` section for the tension history",
+        ));
+    }
     let phase = match &loaded.scene.phase {
         Some(section) => Some(section.run(&ctx, &membrane)?),
         None => None,
     };
-    Ok(SceneOutput { phase })
+    let sc = &loaded.scene;
+    let tension = if sc.cooling.is_some() || sc.tension.is_some() {
+        let inputs = tension_stage::TensionInputs {
+            vesicle: sc.vesicle.as_ref(),
+            cooling: sc.cooling.as_ref(),
+            tension: sc.tension.as_ref(),
+            properties: sc.properties.as_ref(),
+        };
+        Some(inputs.run(&ctx, &membrane)?)
+    } else {
+        if sc.properties.is_some() {
+            return Err(ctx.invalid(
+                "properties",
+                "given",
+                "is only used by the tension stage: add a `[cooling]` or `[tension]` section",
+            ));
+        }
+        None
+    };
+    Ok(SceneOutput { phase, tension })
 }
 
 /// Validation context: knows the file name for error messages.
@@ -148,5 +190,43 @@ pub fn summary(out: &SceneOutput) -> String {
     if let Some(p) = &out.phase {
         s.push_str(&p.summary());
     }
+    if let Some(t) = &out.tension {
+        s.push_str(&tension_summary(t));
+    }
+    s
+}
+
+fn tension_summary(t: &tension::TensionSummary) -> String {
+    let opt =
+        |v: Option<f64>, unit: &str| v.map_or("none".to_string(), |v| format!("{v:.3} {unit}"));
+    let mut s = format!(
+        "tension ({}): k'' = {:.5} 1/s (1/k'' = {:.0} s)\n",
+        t.method,
+        t.k_double_prime_per_s,
+        1.0 / t.k_double_prime_per_s
+    );
+    s.push_str(&format!(
+        "  liquidus entry at {:.2} °C, tension there {}\n",
+        t.liquidus_entry_temperature_c,
+        opt(t.tension_at_entry_mn_per_m, "mN/m")
+    ));
+    s.push_str(&format!(
+        "  peak {} at {}\n",
+        opt(t.peak_tension_mn_per_m, "mN/m"),
+        opt(t.peak_temperature_c, "°C")
+    ));
+    s.push_str(&format!(
+        "  final {:.3} mN/m, max {:.3} mN/m, lysis events {}\n",
+        t.final_tension_mn_per_m, t.max_tension_mn_per_m, t.lysis_events
+    ));
+    s.push_str(&format!(
+        "  eq 7: ΔT_max = {:.2} K; eq 9: τ_max = {}\n",
+        t.delta_t_max_eq7_k,
+        opt(t.tau_max_eq9_mn_per_m, "mN/m")
+    ));
+    s.push_str(&format!(
+        "  {} steps, {} right-hand-side evaluations\n",
+        t.steps, t.rhs_evaluations
+    ));
     s
 }
