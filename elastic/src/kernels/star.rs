@@ -151,3 +151,50 @@ pub fn facet_adjoint_gradient(
     let t2 = 0.5 * lambda[2].cross(&n);
     [-(g1 + g2) + t1 - t2, g1 - t0 + t2, g2 + t0 - t1]
 }
+
+/// Hessian of [`vertex_energy`] with respect to `(F, N, A)` (7×7, order `F₀..₂, N₀..₂, A`), by
+/// hand; tested against dual numbers.
+pub fn vertex_energy_hessian(
+    kind: StarKind,
+    f: &Vector3<f64>,
+    n: &Vector3<f64>,
+    a: f64,
+) -> nalgebra::SMatrix<f64, 7, 7> {
+    use nalgebra::{Matrix3, SMatrix};
+    let mut h = SMatrix::<f64, 7, 7>::zeros();
+    match kind {
+        StarKind::StarPerp => {
+            let s = f.dot(n);
+            let q = n.norm_squared();
+            let (q2, q3, q4) = (q * q, q * q * q, q * q * q * q);
+            let i = Matrix3::identity();
+            let ff = (a / (3.0 * q2)) * n * n.transpose();
+            let fnn = (s * a / (3.0 * q2)) * i
+                + n * (f * (a / (3.0 * q2)) - n * (4.0 * s * a / (3.0 * q3))).transpose();
+            let nn = (a / 3.0)
+                * (f * f.transpose() / q2
+                    - (f * n.transpose() + n * f.transpose()) * (4.0 * s / q3)
+                    + n * n.transpose() * (12.0 * s * s / q4)
+                    - i * (2.0 * s * s / q3));
+            let fa = n * (s / (3.0 * q2));
+            let na = f * (s / (3.0 * q2)) - n * (2.0 * s * s / (3.0 * q3));
+            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&ff);
+            h.fixed_view_mut::<3, 3>(0, 3).copy_from(&fnn);
+            h.fixed_view_mut::<3, 3>(3, 0).copy_from(&fnn.transpose());
+            h.fixed_view_mut::<3, 3>(3, 3).copy_from(&nn);
+            h.fixed_view_mut::<3, 1>(0, 6).copy_from(&fa);
+            h.fixed_view_mut::<1, 3>(6, 0).copy_from(&fa.transpose());
+            h.fixed_view_mut::<3, 1>(3, 6).copy_from(&na);
+            h.fixed_view_mut::<1, 3>(6, 3).copy_from(&na.transpose());
+        }
+        StarKind::Cotangent => {
+            let ff = Matrix3::identity() * (3.0 / a);
+            let fa = f * (-3.0 / (a * a));
+            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&ff);
+            h.fixed_view_mut::<3, 1>(0, 6).copy_from(&fa);
+            h.fixed_view_mut::<1, 3>(6, 0).copy_from(&fa.transpose());
+            h[(6, 6)] = 3.0 * f.norm_squared() / (a * a * a);
+        }
+    }
+    h
+}

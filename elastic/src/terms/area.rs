@@ -1,10 +1,9 @@
 //! Area of a set of facets and the enclosed volume: the constraint functionals
 //! `A_solid`, `A_fluid`, `V` (SI "Energy minimization": they enter as constraints).
 
-use super::flat9;
 use crate::error::Result;
 use crate::functional::{check_facets, check_len, finite, Functional};
-use crate::kernels::{facet, hessian};
+use crate::kernels::{facet, facet_hessians};
 use crate::pattern::{HessianSink, Stencils};
 
 /// `Σ_f A_f` over a fixed list of facets (e.g. all solid or all fluid facets).
@@ -73,8 +72,8 @@ impl Functional for FacetArea {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
-            let (_, _, h) = hessian(|p| facet::area(&p), &facet::gather(x, f));
-            sink.add(e, &flat9(&h));
+            let h = facet_hessians::area(&facet::gather(x, f));
+            sink.add(e, h.as_slice());
         }
         Ok(())
     }
@@ -142,8 +141,8 @@ impl Functional for EnclosedVolume {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
-            let (_, _, h) = hessian(|p| facet::volume(&p), &facet::gather(x, f));
-            sink.add(e, &flat9(&h));
+            let h = facet_hessians::volume(&facet::gather(x, f));
+            sink.add(e, h.as_slice());
         }
         Ok(())
     }

@@ -8,17 +8,18 @@
 //!
 //! **Exact Hessian.** With `e_v = e(F_v, N_v, A_v)` and the star sums linear in per-facet pieces,
 //! `∇²E = B Σ_v J_vᵀ ∇²e J_v + B Σ_f ∇²φ_f`, where `J_v` is the 7-row Jacobian of `(F_v, N_v, A_v)`
-//! over the star's vertices and `φ_f` is the facet adjoint ([`facet_adjoint`]) weighted with
+//! over the star's vertices and `φ_f` is the facet adjoint ([`facet_adjoint`](crate::kernels::star::facet_adjoint)) weighted with
 //! `(∂e/∂F, ∂e/∂N, ∂e/∂A)` of its three vertices. The per-facet first and second derivatives are
-//! forward-mode dual numbers (exact), the 7-variable `∇²e` likewise.
+//! derived by hand through the bilinear area vector `u` ([`facet_hessians`]) and checked against
+//! forward-mode dual numbers of the generic kernels (`facet_star_terms`, `facet_adjoint`,
+//! `vertex_energy`).
 
 use crate::error::{ElasticError, Result};
 use crate::functional::{check_facets, check_len, finite, Functional};
 use crate::kernels::star::{
-    facet_adjoint, facet_adjoint_gradient, facet_star_terms, vertex_energy, vertex_energy_gradient,
-    StarKind,
+    facet_adjoint_gradient, vertex_energy_gradient, vertex_energy_hessian, StarKind,
 };
-use crate::kernels::{facet, hessian, jacobian};
+use crate::kernels::{facet, facet_hessians};
 use crate::pattern::{HessianSink, Stencils};
 use nalgebra::Vector3;
 use std::sync::Mutex;
@@ -313,7 +314,7 @@ impl Functional for BendingEnergy {
         let s = &mut *guard;
         finite(self.name(), self.accumulate(x, s))?;
         let b = self.modulus;
-        // Gauss-Newton-like part: J_vᵀ ∇²e J_v per star
+        // J_vᵀ ∇²e J_v per star (J_v: 7 × 3m Jacobian of the star sums (F, N, A))
         for v in 0..self.n_vertices {
             let m = self.star_ptr[v + 1] - self.star_ptr[v];
             let d = 3 * m;
@@ -321,32 +322,25 @@ impl Functional for BendingEnergy {
             jac.iter_mut().for_each(|j| *j = 0.0);
             for inc in &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]] {
                 let f = self.facets[inc.facet as usize];
-                let role = inc.role as usize;
-                let (_, jf) = jacobian(|p| facet_star_terms(&p, role), &facet::gather(x, f));
+                let jf =
+                    facet_hessians::star_terms_jacobian(&facet::gather(x, f), inc.role as usize);
                 for (a, &l) in inc.local.iter().enumerate() {
                     for k in 0..3 {
                         let col = 3 * l as usize + k;
-                        for (r, row) in jf.iter().enumerate() {
-                            jac[r * d + col] += row[3 * a + k];
+                        for r in 0..7 {
+                            jac[r * d + col] += jf[(r, 3 * a + k)];
                         }
                     }
                 }
             }
-            let y = [
-                s.f[v].x, s.f[v].y, s.f[v].z, s.n[v].x, s.n[v].y, s.n[v].z, s.a[v],
-            ];
-            let kind = self.kind;
-            let (_, _, g) = hessian(
-                |y| vertex_energy(kind, [y[0], y[1], y[2]], [y[3], y[4], y[5]], y[6]),
-                &y,
-            );
+            let g = vertex_energy_hessian(self.kind, &s.f[v], &s.n[v], s.a[v]);
             // tmp = G J (7 × d)
             let tmp = &mut s.tmp[..7 * d];
             for r in 0..7 {
                 for c in 0..d {
                     let mut acc = 0.0;
                     for q in 0..7 {
-                        acc += g[r][q] * jac[q * d + c];
+                        acc += g[(r, q)] * jac[q * d + c];
                     }
                     tmp[r * d + c] = acc;
                 }
@@ -366,21 +360,11 @@ impl Functional for BendingEnergy {
         // second-order part: Hessian of the facet adjoints
         for (fi, &f) in self.facets.iter().enumerate() {
             let [i, j, k] = f.map(|v| v as usize);
-            let lambda = [s.lambda[i], s.lambda[j], s.lambda[k]].map(|l| [l.x, l.y, l.z]);
+            let lambda = [s.lambda[i], s.lambda[j], s.lambda[k]];
             let mu = s.mu[i] + s.mu[j] + s.mu[k];
-            let mu = [mu.x, mu.y, mu.z];
             let alpha = s.alpha[i] + s.alpha[j] + s.alpha[k];
-            let (_, _, h) = hessian(
-                |p| facet_adjoint(&p, &lambda, &mu, alpha),
-                &facet::gather(x, f),
-            );
-            let mut flat = [0.0; 81];
-            for c in 0..9 {
-                for r in 0..9 {
-                    flat[c * 9 + r] = b * h[r][c];
-                }
-            }
-            sink.add(self.n_vertices + fi, &flat);
+            let h = facet_hessians::star_adjoint(&facet::gather(x, f), &lambda, &mu, alpha) * b;
+            sink.add(self.n_vertices + fi, h.as_slice());
         }
         Ok(())
     }
