@@ -18,11 +18,24 @@
 //!   `angle_deficits`, `total_angle_deficit`, `gaussian_curvature`,
 //!   `mean_curvature_star_perp` (`h = ½ F·N/N·N`), `mixed_voronoi_areas`,
 //!   `mean_curvature_cotangent`, `reduced_volume`, `boundary_length`.
+//!   `form_factors` (Surface Evolver `linear_elastic` reference metric `[s11, s12, s22]`).
+//! - [`composite_vesicle`]`(&`[`CompositeSpec`]`)` → [`CompositeMesh`] `{ surface,
+//!   reference_positions (flat unstrained solid), outline, spec, disk_radius, cap_depth,
+//!   outline_edge, background_edge, boundary_loop, symmetry: `[`WedgeSymmetry`]` }`;
+//!   `CompositeSpec::new(alpha, phi_s, target_facets)`, `.with_boundary_layer(t_over_r)`,
+//!   `.with_outline_edge(h0)`; `CompositeMesh::reference_form_factors(f)`, `solid_fraction()`.
+//!   Units: R = 1 with 4πR² the discrete total area.
+//! - [`outline`]: [`Outline`] (eq M1: `radius`, `area` exact, `perimeter`, `inner_radius`,
+//!   `outer_radius`, `shape_class`), `a_from_alpha`, `alpha_from_a`, [`ShapeClass`].
+//! - [`io`]: `write_vtk`, `write_ply` (per-vertex / per-facet [`io::Field`]s), `read_ply`,
+//!   `read_obj`, `write_fe` (Surface Evolver datafile; [`io::FeOptions`] carries extra header
+//!   text such as quantity declarations and per-facet method instance names).
 //! - [`MeshError`]: the crate's error enum.
 
 pub mod composite;
 pub mod error;
 pub mod geometry;
+pub mod io;
 pub mod outline;
 mod planar;
 pub mod sphere;

@@ -1,0 +1,211 @@
+//! Mesh I/O: PLY round trip, OBJ and VTK, and a Surface Evolver datafile that `evolver-nox-d`
+//! loads with the same facet count, area, volume and bending energy.
+
+use mesh::io::{read_obj, read_ply, write_fe, write_ply, write_vtk, FeOptions, Field};
+use mesh::{composite_vesicle, geometry, icosphere, CompositeSpec, Surface};
+use std::path::PathBuf;
+use std::process::Command;
+
+fn composite() -> mesh::CompositeMesh {
+    composite_vesicle(&CompositeSpec::new(2.1, 0.04, 2000)).unwrap()
+}
+
+#[test]
+fn ply_write_then_read_gives_the_same_mesh() {
+    let m = composite();
+    let s = &m.surface;
+    let h = s.mean_curvature_star_perp();
+    let k = s.angle_deficits();
+    let areas = s.facet_areas();
+    let mut buf = Vec::new();
+    write_ply(
+        &mut buf,
+        s,
+        &[
+            Field {
+                name: "H",
+                values: &h,
+            },
+            Field {
+                name: "K",
+                values: &k,
+            },
+        ],
+        &[Field {
+            name: "area",
+            values: &areas,
+        }],
+    )
+    .unwrap();
+    let back = read_ply(&buf[..]).unwrap();
+    assert_eq!(back.positions(), s.positions());
+    assert_eq!(back.triangles(), s.triangles());
+    assert_eq!(back.regions(), s.regions());
+    assert_eq!(back.vertex_classes(), s.vertex_classes());
+}
+
+#[test]
+fn obj_reader_accepts_index_forms_and_rejects_bad_indices() {
+    let s = icosphere(2).unwrap();
+    let mut text = String::new();
+    for p in s.positions() {
+        text += &format!("v {:.17e} {:.17e} {:.17e}\n", p.x, p.y, p.z);
+    }
+    for (i, t) in s.triangles().iter().enumerate() {
+        if i % 2 == 0 {
+            text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        } else {
+            let n = s.n_vertices() as i64;
+            let neg = |v: u32| v as i64 - n;
+            text += &format!("f {}/1/1 {}//2 {}\n", t[0] + 1, t[1] + 1, neg(t[2]));
+        }
+    }
+    let back = read_obj(text.as_bytes()).unwrap();
+    assert_eq!(back.positions(), s.positions());
+    assert_eq!(back.triangles(), s.triangles());
+    assert!(matches!(
+        read_obj("v 0 0 0\nf 1 2 3\n".as_bytes()),
+        Err(mesh::MeshError::Parse {
+            format: "OBJ",
+            line: 2,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn vtk_has_points_polygons_and_fields() {
+    let m = composite();
+    let s = &m.surface;
+    let h = s.mean_curvature_cotangent();
+    let mut buf = Vec::new();
+    write_vtk(
+        &mut buf,
+        s,
+        &[Field {
+            name: "H",
+            values: &h,
+        }],
+        &[],
+    )
+    .unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    assert!(text.contains(&format!("POINTS {} double", s.n_vertices())));
+    assert!(text.contains(&format!("POLYGONS {} {}", s.n_facets(), 4 * s.n_facets())));
+    assert!(text.contains("SCALARS region int 1") && text.contains("SCALARS H double 1"));
+    let bad = write_vtk(
+        Vec::new(),
+        s,
+        &[Field {
+            name: "H",
+            values: &h[1..],
+        }],
+        &[],
+    );
+    assert!(matches!(bad, Err(mesh::MeshError::LengthMismatch { .. })));
+}
+
+fn evolver() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join("evolver-nox-d"))
+        .find(|p| p.is_file())
+}
+
+/// Loads `fe` in Surface Evolver and prints facet count, area, volume and the given quantities.
+fn run_evolver(exe: &PathBuf, fe: &str, quantities: &[&str], tag: &str) -> Vec<f64> {
+    let dir = std::env::temp_dir().join(format!("mesh_fe_{}_{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fe_path = dir.join("surface.fe");
+    std::fs::write(&fe_path, fe).unwrap();
+    let mut cmds = String::from("print facet_count\nprint total_area\nprint body[1].volume\n");
+    for q in quantities {
+        cmds += &format!("print {q}.value\n");
+    }
+    cmds += "quit\n";
+    let cmd_path = dir.join("cmds.txt");
+    std::fs::write(&cmd_path, cmds).unwrap();
+    let out = Command::new(exe)
+        .arg("-x")
+        .arg("-f")
+        .arg(&cmd_path)
+        .arg(&fe_path)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let values: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.trim().parse::<f64>().ok())
+        .collect();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(
+        values.len(),
+        3 + quantities.len(),
+        "Surface Evolver output:\n{text}"
+    );
+    values
+}
+
+fn bending_star_perp(s: &Surface) -> f64 {
+    // Σ h² A_star / 3 with h = ½ F·N/N·N (eq S6; Surface Evolver's star_perp_sq_mean_curvature).
+    let h = s.mean_curvature_star_perp();
+    let mut a = vec![0.0; s.n_vertices()];
+    geometry::vertex_star_areas(s.positions(), s.topology(), &mut a);
+    h.iter().zip(&a).map(|(h, a)| h * h * a / 3.0).sum()
+}
+
+#[test]
+fn fe_datafile_loads_in_surface_evolver_with_same_geometry() {
+    let Some(exe) = evolver() else {
+        eprintln!("SKIPPED: evolver-nox-d not found on PATH (apt-get install evolver-nox)");
+        return;
+    };
+    let header = "quantity lastic energy method linear_elastic\n\
+                  quantity bend energy method star_perp_sq_mean_curvature global\n";
+    let sphere = icosphere(3).unwrap();
+    let comp = composite();
+    for (tag, s, reference) in [
+        ("sphere", &sphere, None),
+        (
+            "composite",
+            &comp.surface,
+            Some(&comp.reference_positions[..]),
+        ),
+    ] {
+        let opts = FeOptions {
+            header: header.to_string(),
+            solid_facet_suffix: "lastic".to_string(),
+            poisson_ratio: Some(0.4),
+            ..Default::default()
+        };
+        let mut buf = Vec::new();
+        write_fe(&mut buf, s, reference, &opts).unwrap();
+        let v = run_evolver(
+            &exe,
+            &String::from_utf8(buf).unwrap(),
+            &["lastic", "bend"],
+            tag,
+        );
+        assert_eq!(v[0] as usize, s.n_facets(), "{tag}: facet count");
+        assert!(
+            (v[1] - s.area()).abs() < 1e-12 * s.area(),
+            "{tag}: area {} vs {}",
+            v[1],
+            s.area()
+        );
+        assert!(
+            (v[2] - s.volume()).abs() < 1e-12 * s.volume(),
+            "{tag}: volume"
+        );
+        // Unstrained reference: zero strain energy.
+        assert!(v[3].abs() < 1e-20, "{tag}: linear_elastic {}", v[3]);
+        // Same discrete mean curvature as Surface Evolver.
+        let e = bending_star_perp(s);
+        assert!(
+            (v[4] - e).abs() < 1e-9 * e,
+            "{tag}: star_perp {} vs {e}",
+            v[4]
+        );
+    }
+}
