@@ -7,7 +7,7 @@ use crate::{
     BendingEnergy, EnclosedVolume, FacetArea, Functional, HessianPattern, LineEnergy, StrainEnergy,
     Total,
 };
-use mesh::{Region, Surface};
+use mesh::{CompositeMesh, Outline, Region, Surface};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -128,6 +128,20 @@ impl Model {
         })
     }
 
+    /// The problem on a composite vesicle from `mesh`: its surface and the flat reference
+    /// positions of its solid (SI section 4, step 4).
+    ///
+    /// ```
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(2.1, 0.04, 1000)).unwrap();
+    /// let m = elastic::Model::from_composite(&c, &elastic::Parameters::default()).unwrap();
+    /// use elastic::Functional;
+    /// // as generated, the solid is exactly its flat reference: no strain
+    /// assert!(m.strain.value(&elastic::flatten(c.surface.positions())).unwrap().abs() < 1e-9);
+    /// ```
+    pub fn from_composite(composite: &CompositeMesh, p: &Parameters) -> Result<Self> {
+        Self::new(&composite.surface, &composite.reference_positions, p)
+    }
+
     /// The constraints `[A_solid, A_fluid, V]`.
     pub fn constraints(&self) -> [&dyn Functional; 3] {
         [&self.solid_area, &self.fluid_area, &self.volume]
@@ -145,4 +159,15 @@ impl Model {
             ],
         )
     }
+}
+
+/// Continuum line energy `σ P` with `P` the exact perimeter of the outline of eq M1 (eq M4);
+/// the polygonal [`LineEnergy`] converges to it as the boundary is refined.
+///
+/// ```
+/// let o = mesh::Outline::from_alpha(1.0, 0.5).unwrap(); // α = 1: a circle of radius 0.5
+/// assert!((elastic::model::continuum_line_energy(2.0, &o) - 2.0 * std::f64::consts::PI).abs() < 1e-9);
+/// ```
+pub fn continuum_line_energy(sigma: f64, outline: &Outline) -> f64 {
+    sigma * outline.perimeter()
 }

@@ -32,7 +32,32 @@ fn evolver_agrees_on_sphere_and_perturbed_composite() {
     .unwrap();
     println!("{}", c.to_markdown());
     assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
-    // perturbed composite: solid cap with a flat reference, randomly displaced vertices
+    // perturbed composite (mesh's generator: flat solid of eq M1 on a hemisphere), randomly
+    // displaced vertices so that strain, both bendings and the constraints are all generic
+    let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(2.1, 0.04, 2000)).unwrap();
+    let x = perturbed(&flat(&c.surface), 0.2 * c.outline_edge, 17);
+    let pos: Vec<nalgebra::Vector3<f64>> = x
+        .chunks(3)
+        .map(|q| nalgebra::Vector3::new(q[0], q[1], q[2]))
+        .collect();
+    let mut s = c.surface.clone();
+    s.set_positions(&pos).unwrap();
+    let p = Parameters {
+        young_modulus: 1e8,
+        ..Parameters::default()
+    };
+    let c = compare(
+        &s,
+        &c.reference_positions,
+        &p,
+        "perturbed composite (alpha 2.1, phi_s 0.04)",
+        &exe,
+        &work_dir("composite"),
+    )
+    .unwrap();
+    println!("{}", c.to_markdown());
+    assert!(c.rows.iter().all(|r| r.ours > 0.0));
+    assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
     let (s, reference) = capped_sphere(3, 0.6);
     let x = perturbed(&flat(&s), 0.01, 17);
     let pos: Vec<nalgebra::Vector3<f64>> = x
@@ -46,10 +71,9 @@ fn evolver_agrees_on_sphere_and_perturbed_composite() {
         &p,
         "perturbed capped icosphere(3)",
         &exe,
-        &work_dir("composite"),
+        &work_dir("capped"),
     )
     .unwrap();
     println!("{}", c.to_markdown());
-    assert!(c.rows.iter().all(|r| r.ours > 0.0));
     assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
 }

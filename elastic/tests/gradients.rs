@@ -46,7 +46,7 @@ fn check_all(m: &Model, x: &[f64], seed: u64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn gradients_and_hessians_match_finite_differences(seed in any::<u64>(), amp in 0.0f64..0.08, cot in any::<bool>()) {
@@ -74,4 +74,55 @@ fn bending_alone_on_sphere_gradients() {
         assert!(gradient_error(&b, &x, 1e-6) < 1e-6);
         assert!(hessian_vector_error(&b, &x, &direction(x.len(), 5), 1e-6) < 1e-6);
     }
+}
+
+#[test]
+fn composite_mesh_gradients_and_hessians_exact() {
+    // mesh's composite vesicle (eq M1 outline, α = 2.1, φs = 0.04), strained by a perturbation
+    let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(2.1, 0.04, 300)).unwrap();
+    let p = Parameters {
+        young_modulus: 1e8,
+        line_tension: 1.0,
+        ..Parameters::default()
+    };
+    let m = Model::from_composite(&c, &p).unwrap();
+    let x = perturbed(&flat(&c.surface), 0.1 * c.outline_edge, 21);
+    check_all(&m, &x, 21);
+}
+
+#[test]
+fn polygonal_line_energy_converges_to_exact_perimeter() {
+    // eq M4: σP with P the exact perimeter of eq M1; the meshed boundary is a polygon inscribed in
+    // the outline (mesh keeps its vertices on it), so it is shorter and converges as the outline
+    // edge shrinks. (mesh rescales r0 per resolution to hit φs exactly, so each mesh is compared
+    // with its own outline.)
+    let alpha = 2.1;
+    let p_exact = mesh::Outline::with_area(alpha, 0.04 * 4.0 * std::f64::consts::PI)
+        .unwrap()
+        .perimeter();
+    let mut errs = Vec::new();
+    for k in [40.0, 80.0, 160.0] {
+        let spec = mesh::CompositeSpec::new(alpha, 0.04, 2000).with_outline_edge(p_exact / k);
+        let c = mesh::composite_vesicle(&spec).unwrap();
+        let m = Model::from_composite(
+            &c,
+            &Parameters {
+                line_tension: 1.0,
+                ..Parameters::default()
+            },
+        )
+        .unwrap();
+        let polygon = m.line.value(&flat(&c.surface)).unwrap();
+        let exact = elastic::model::continuum_line_energy(1.0, &c.outline);
+        assert!(
+            polygon < exact * (1.0 + 1e-12),
+            "inscribed polygon is shorter: {polygon} vs {exact}"
+        );
+        errs.push((exact - polygon) / exact);
+    }
+    println!("relative perimeter deficits at h0 = P/40, P/80, P/160: {errs:?}");
+    assert!(
+        errs[0] > errs[1] && errs[1] > errs[2] && errs[2] < 5e-3,
+        "errors {errs:?}"
+    );
 }

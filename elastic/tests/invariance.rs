@@ -15,7 +15,7 @@ fn transform(x: &[f64], f: impl Fn(Vector3<f64>) -> Vector3<f64>) -> Vec<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 16, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn energies_invariant_under_rigid_motions(seed in any::<u64>(), ax in -1.0f64..1.0, ay in -1.0f64..1.0, angle in -3.0f64..3.0, t in -5.0f64..5.0) {
