@@ -226,6 +226,29 @@ impl TensionProblem {
         })
     }
 
+    /// A problem for a `phase` membrane, with z_A and S_liq attached for eq 9.
+    ///
+    /// ```
+    /// use tension::*;
+    /// let m = Membrane::from_wt_percent(70.0).unwrap();
+    /// let p = TensionProblem::for_membrane(m, 30.0, CoolingProgram::linear_ramp(40.0, 22.0, 0.3).unwrap(),
+    ///                                      PhysicalProperties::default(), ModelOptions::default()).unwrap();
+    /// assert!(p.liquidus_data().unwrap().liquidus_slope_k > 0.0);
+    /// ```
+    pub fn for_membrane(
+        membrane: crate::membrane::Membrane,
+        diameter_um: f64,
+        cooling: CoolingProgram,
+        props: PhysicalProperties,
+        model: ModelOptions,
+    ) -> Result<Self, TensionError> {
+        let data = LiquidusData {
+            dppc_mole_fraction: membrane.dppc_mole_fraction(),
+            liquidus_slope_k: membrane.liquidus_slope_k()?,
+        };
+        Self::new(Arc::new(membrane), diameter_um, cooling, props, model)?.with_liquidus_data(data)
+    }
+
     /// Attach z_A and S_liq (for eq 9 in the summary).
     pub fn with_liquidus_data(mut self, data: LiquidusData) -> Result<Self, TensionError> {
         positive("dppc_mole_fraction", data.dppc_mole_fraction)?;

@@ -173,6 +173,29 @@ impl TensionSolution {
         self.final_state[0]
     }
 
+    /// Dense output: u(t) from the cubic Hermite interpolant of the accepted steps (fourth-order
+    /// accurate in the step size). `None` outside [0, end].
+    pub fn strain_at(&self, time_s: f64) -> Option<f64> {
+        let first = self.records.first()?;
+        let last = self.records.last()?;
+        if time_s < first.t0 || time_s > last.t1 {
+            return None;
+        }
+        // the last step that starts at or before t (after a lysis event, the post-vent step)
+        let i = self
+            .records
+            .partition_point(|r| r.t0 <= time_s)
+            .saturating_sub(1);
+        let r = &self.records[i];
+        let h = r.t1 - r.t0;
+        let th = if h > 0.0 {
+            ((time_s - r.t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        Some(r.hermite(th))
+    }
+
     /// Largest areal strain at a step point or at a refined interior maximum.
     pub fn max_strain(&self) -> f64 {
         let mut m = 0.0f64;
