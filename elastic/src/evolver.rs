@@ -8,13 +8,14 @@
 //! ([`Comparison::to_markdown`]). Our bending energy is `2B ×` Surface Evolver's
 //! `star_perp_sq_mean_curvature` (see the crate docs); the table applies that factor.
 //!
-//! The datafile is written here (a small writer private to this module) until the `mesh` crate's
-//! `.fe` writer lands.
+//! The datafile is written by `mesh`'s [`write_fe`](mesh::io::write_fe) with our quantity
+//! declarations; the commands go in a separate `-f` script.
 
 use crate::error::{ElasticError, Result};
 use crate::kernels::star::StarKind;
 use crate::{flatten, Functional, Model, Parameters};
-use mesh::{Region, Surface};
+use mesh::io::FeOptions;
+use mesh::Surface;
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -111,75 +112,39 @@ fn quantities(p: &Parameters) -> [(&'static str, &'static str, &'static str, f64
     ]
 }
 
-/// The Surface Evolver datafile of `surface` (current positions `x`) with the five quantities
-/// declared (moduli 1), form factors from `model`'s strain references, and, after `read`, the
-/// batch commands that print each quantity's value and forces.
-pub fn datafile(surface: &Surface, model: &Model, p: &Parameters, x: &[f64]) -> String {
-    let topo = surface.topology();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "// written by elastic::evolver: same mesh and quantities as the elastic crate"
-    );
-    let _ = writeln!(s, "define facet attribute form_factors real[3]");
-    let _ = writeln!(s, "define facet attribute poisson_ratio real");
+/// The Surface Evolver datafile of `surface` (at its current positions), written by
+/// [`mesh::io::write_fe`] with the five quantities declared (moduli 1), the solid's form factors
+/// from `reference` and the Poisson ratio of `p`.
+pub fn datafile(surface: &Surface, reference: &[Vector3<f64>], p: &Parameters) -> Result<String> {
+    let mut header = String::new();
     for (_, q, method, _) in quantities(p) {
         let global = matches!(q, "bend" | "vol");
         let _ = writeln!(
-            s,
+            header,
             "quantity {q} energy modulus 1 method {method}{}",
             if global { " global" } else { "" }
         );
     }
-    let _ = writeln!(s, "\nvertices");
-    for v in 0..surface.n_vertices() {
-        let _ = writeln!(
-            s,
-            "{} {:.17e} {:.17e} {:.17e}",
-            v + 1,
-            x[3 * v],
-            x[3 * v + 1],
-            x[3 * v + 2]
-        );
-    }
-    let _ = writeln!(s, "\nedges");
-    for (e, [a, b]) in topo.edges().iter().enumerate() {
-        let _ = writeln!(s, "{} {} {}", e + 1, a + 1, b + 1);
-    }
-    let _ = writeln!(s, "\nfaces");
-    let strain = &model.strain;
-    let mut solid_index = 0;
-    for (f, (t, region)) in surface
-        .triangles()
-        .iter()
-        .zip(surface.regions())
-        .enumerate()
-    {
-        let _ = write!(s, "{}", f + 1);
-        for k in 0..3 {
-            let e = topo.facet_edges()[f][k] as usize;
-            let [a, _] = topo.edges()[e];
-            let sign = if a == t[k] { "" } else { "-" };
-            let _ = write!(s, " {sign}{}", e + 1);
-        }
-        let _ = write!(s, " tension 0");
-        match region {
-            Region::Solid => {
-                let ff = strain.references()[solid_index].form_factors;
-                solid_index += 1;
-                let _ = write!(
-                    s,
-                    " lastic sarea form_factors {{{:.17e}, {:.17e}, {:.17e}}} poisson_ratio {:.17e}",
-                    ff[0], ff[1], ff[2], p.poisson_ratio
-                );
-            }
-            Region::Fluid => {
-                let _ = write!(s, " farea");
-            }
-        }
-        let _ = writeln!(s);
-    }
-    let _ = writeln!(s, "\nread\nm 0");
+    let options = FeOptions {
+        header,
+        solid_facet_suffix: "lastic sarea".to_string(),
+        fluid_facet_suffix: "farea".to_string(),
+        poisson_ratio: Some(p.poisson_ratio),
+        target_volume: None,
+        body_suffix: String::new(),
+    };
+    let mut out = Vec::new();
+    mesh::io::write_fe(&mut out, surface, Some(reference), &options)
+        .map_err(|e| ElasticError::Evolver(format!("writing the datafile: {e}")))?;
+    String::from_utf8(out).map_err(|e| ElasticError::Evolver(e.to_string()))
+}
+
+/// The batch commands: no facet tension, no volume constraint (so that `v_force` is the bare
+/// gradient), then for each quantity alone (the others at modulus 0) a zero-scale `g` step and
+/// the printout of its value and of every vertex force.
+pub fn commands(p: &Parameters) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "set facet tension 0\nunset body[1] target\nm 0");
     let qs = quantities(p);
     for (i, (_, q, _, _)) in qs.iter().enumerate() {
         for (j, (_, r, _, _)) in qs.iter().enumerate() {
@@ -196,19 +161,23 @@ pub fn datafile(surface: &Surface, model: &Model, p: &Parameters, x: &[f64]) -> 
     s
 }
 
-/// Run Surface Evolver on `datafile` in `dir` and return its standard output.
-fn run(exe: &Path, dir: &Path, datafile: &str) -> Result<String> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| ElasticError::Evolver(format!("cannot create {}: {e}", dir.display())))?;
-    let path = dir.join("compare.fe");
-    std::fs::write(&path, datafile)
-        .map_err(|e| ElasticError::Evolver(format!("cannot write {}: {e}", path.display())))?;
+/// Run Surface Evolver on `datafile` with `commands` in `dir` and return its standard output.
+fn run(exe: &Path, dir: &Path, datafile: &str, commands: &str) -> Result<String> {
+    let io = |what: &str, e: std::io::Error| ElasticError::Evolver(format!("{what}: {e}"));
+    std::fs::create_dir_all(dir).map_err(|e| io(&format!("cannot create {}", dir.display()), e))?;
+    let fe = dir.join("compare.fe");
+    let cmd = dir.join("compare.cmd");
+    std::fs::write(&fe, datafile).map_err(|e| io(&format!("cannot write {}", fe.display()), e))?;
+    std::fs::write(&cmd, commands)
+        .map_err(|e| io(&format!("cannot write {}", cmd.display()), e))?;
     let out = Command::new(exe)
         .arg("-x")
-        .arg(&path)
+        .arg("-f")
+        .arg(&cmd)
+        .arg(&fe)
         .stdin(Stdio::null())
         .output()
-        .map_err(|e| ElasticError::Evolver(format!("cannot run {}: {e}", exe.display())))?;
+        .map_err(|e| io(&format!("cannot run {}", exe.display()), e))?;
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     if !stdout.contains("VALUE") {
         return Err(ElasticError::Evolver(format!(
@@ -240,8 +209,8 @@ pub fn compare(
     let model = Model::new(surface, reference, &params)?;
     let x = flatten(surface.positions());
     let n = surface.n_vertices();
-    let text = datafile(surface, &model, &params, &x);
-    let stdout = run(exe, work_dir, &text)?;
+    let text = datafile(surface, reference, &params)?;
+    let stdout = run(exe, work_dir, &text, &commands(&params))?;
     let ours: [&dyn Functional; 5] = [
         model.bending.as_ref(),
         model.strain.as_ref(),
@@ -301,4 +270,62 @@ pub fn compare(
         n_facets: surface.n_facets(),
         rows,
     })
+}
+
+/// Deterministic pseudo-random displacement of every coordinate by up to `±amplitude`.
+fn jiggle(surface: &Surface, amplitude: f64, seed: u64) -> Result<Surface> {
+    let mut state = seed;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        2.0 * ((z >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    };
+    let pos: Vec<Vector3<f64>> = surface
+        .positions()
+        .iter()
+        .map(|p| p + amplitude * Vector3::new(next(), next(), next()))
+        .collect();
+    let mut s = surface.clone();
+    s.set_positions(&pos)
+        .map_err(|e| ElasticError::Evolver(format!("perturbed mesh: {e}")))?;
+    Ok(s)
+}
+
+/// The standard cross-check for `cargo xtask compare-evolver`: an icosphere (all fluid) and a
+/// randomly perturbed composite vesicle (α = 2.1, φs = 0.04, ~2,000 background facets, default
+/// parameters `B = 1`, `Y = 10⁸`, `ν = 0.4`). Returns the markdown tables, or `Ok(None)` when
+/// Surface Evolver is not installed (see [`evolver_executable`]).
+pub fn standard_report(work_dir: &Path) -> Result<Option<String>> {
+    let Some(exe) = evolver_executable() else {
+        return Ok(None);
+    };
+    let p = Parameters::default();
+    let sphere = mesh::icosphere(3).map_err(|e| ElasticError::Evolver(e.to_string()))?;
+    let mut out = String::new();
+    let c = compare(
+        &sphere,
+        sphere.positions(),
+        &p,
+        "icosphere(3), unit sphere",
+        &exe,
+        &work_dir.join("sphere"),
+    )?;
+    out.push_str(&c.to_markdown());
+    let composite = mesh::composite_vesicle(&mesh::CompositeSpec::new(2.1, 0.04, 2000))
+        .map_err(|e| ElasticError::Evolver(e.to_string()))?;
+    let s = jiggle(&composite.surface, 0.2 * composite.outline_edge, 17)?;
+    let c = compare(
+        &s,
+        &composite.reference_positions,
+        &p,
+        "composite α = 2.1, φs = 0.04, perturbed",
+        &exe,
+        &work_dir.join("composite"),
+    )?;
+    out.push('\n');
+    out.push_str(&c.to_markdown());
+    Ok(Some(out))
 }

@@ -77,3 +77,25 @@ fn evolver_agrees_on_sphere_and_perturbed_composite() {
     println!("{}", c.to_markdown());
     assert!(c.max_rel_diff() < 1e-9, "{}", c.to_markdown());
 }
+
+#[test]
+fn standard_report_for_xtask() {
+    let dir = work_dir("report");
+    match elastic::evolver::standard_report(&dir).unwrap() {
+        None => println!("SKIPPED: evolver-nox-d not found on PATH"),
+        Some(table) => {
+            println!("{table}");
+            assert_eq!(table.matches("| bending |").count(), 2);
+            // every relative difference printed is below 1e-9
+            for line in table
+                .lines()
+                .filter(|l| l.starts_with("| ") && l.contains('`'))
+            {
+                let cols: Vec<&str> = line.split('|').map(str::trim).collect();
+                for c in &cols[5..7] {
+                    assert!(c.parse::<f64>().unwrap() < 1e-9, "{line}");
+                }
+            }
+        }
+    }
+}
