@@ -38,6 +38,7 @@ mod rosenbrock;
 pub mod solution;
 pub mod summary;
 pub mod thermal_only;
+pub mod work_precision;
 
 pub use closed_form::{delta_t_max_eq7_k, tau_max_eq9_mn_per_m, ThermalRamp};
 pub use convolution::solve_convolution;
@@ -55,3 +56,4 @@ pub use relaxation::relaxation_rate_per_s;
 pub use solution::{HistoryRow, LysisEvent, SolverOptions, TensionSolution};
 pub use summary::TensionSummary;
 pub use thermal_only::ThermalOnly;
+pub use work_precision::{work_precision_report, WorkPrecisionConfig, WorkPrecisionReport};
