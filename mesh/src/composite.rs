@@ -649,11 +649,9 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     })
 }
 
+/// Minimum-angle target of the Delaunay refinement (degrees).
 fn angle_limit() -> f64 {
-    std::env::var("MESH_ANGLE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(28.0)
+    28.0
 }
 
 /// Snaps the (bulged) θ = π/6 mirror-line vertices back onto the exact line; the outline end

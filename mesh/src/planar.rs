@@ -22,15 +22,15 @@ pub(crate) const ORIGIN: u8 = ON_A | ON_B;
 /// Unit direction of the mirror line θ = π/6.
 pub(crate) const DIR_B: [f64; 2] = [0.866_025_403_784_438_6, 0.5];
 
-/// Point at distance `s` along the mirror line θ = π/6 of length `len`, bulged into the wedge
-/// by `1e-6 s (len − s)/len`. Points computed exactly on an irrational line are not exactly
-/// collinear in floating point, and the triangulation would fill the round-off wiggles with
-/// slivers; the tiny bulge makes the line's polygon strictly concave seen from outside, so those
-/// slivers fall outside the constraint loop and are dropped. The generator snaps the vertices
-/// back onto the exact line afterwards.
+/// Point at distance `s` along the mirror line θ = π/6 of length `len`, bulged out of the wedge
+/// by `1e-6 s (len − s)/len`. Points computed on an irrational line are not exactly collinear
+/// in floating point, and the triangulation would fill the round-off wiggles with slivers; the
+/// tiny bulge makes the wedge strictly convex along that side, so its hull edges are the
+/// constraint edges themselves. The generator snaps the vertices back onto the exact line
+/// afterwards.
 pub(crate) fn b_point(s: f64, len: f64) -> [f64; 2] {
     let d = 1e-6 * s * (len - s) / len;
-    [s * DIR_B[0] + d * 0.5, s * DIR_B[1] - d * DIR_B[0]]
+    [s * DIR_B[0] - d * 0.5, s * DIR_B[1] + d * DIR_B[0]]
 }
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
@@ -57,7 +57,7 @@ fn build(points: &[[f64; 2]], constraints: &[[usize; 2]]) -> Result<Cdt> {
 }
 
 /// Inner faces outside the constraint loop (reachable from the hull without crossing a
-/// constraint): the slivers between the slightly bulged mirror line θ = π/6 and its chord.
+/// constraint); empty when the wedge boundary is the convex hull, kept as a safeguard.
 fn outer_faces(cdt: &Cdt) -> Vec<bool> {
     let mut outer = vec![false; cdt.num_all_faces()];
     let mut stack = Vec::new();
@@ -160,7 +160,6 @@ fn refine_angles(cdt: &mut Cdt, angle_deg: f64) {
     let n = cdt.num_vertices();
     let params = RefinementParameters::<f64>::new()
         .keep_constraint_edges()
-        .exclude_outer_faces(true)
         .with_angle_limit(AngleLimit::from_deg(angle_deg))
         .with_max_additional_vertices(n / 2 + 100);
     cdt.refine(params);
@@ -240,10 +239,14 @@ pub(crate) fn mesh_wedge(
     refine_to_size(&mut cdt, size, max_vertices)?;
     refine_angles(&mut cdt, angle_deg);
     let (mut pts, mut tris) = extract(&cdt, n0, &mut flags);
-    for _ in 0..smoothing_passes {
+    // Vertex averaging with Delaunay re-triangulation after each pass; the angle refinement
+    // runs once more at the end (refining after every pass would compound the vertex count).
+    for pass in 0..smoothing_passes {
         smooth(&mut pts, &flags, &tris, len_b);
         let mut cdt = build(&pts, constraints)?;
-        refine_angles(&mut cdt, angle_deg);
+        if pass + 1 == smoothing_passes {
+            refine_angles(&mut cdt, angle_deg);
+        }
         let (p, t) = extract(&cdt, n0, &mut flags);
         pts = p;
         tris = t;
