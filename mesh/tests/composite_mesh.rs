@@ -94,11 +94,11 @@ fn graded_band_resolves_boundary_layer_sqrt_tr() {
     // The fluid boundary layer has width √(t R); edges at the outline on the fluid side must be
     // at most √(t R)/3, and the facets touching the outline keep angles above 25°.
     // Acceptance asks for > 25° at the outline. Measured: α = 1 gives 28.4°, 26.4°, 24.9° at
-    // t/R = 1e-3, 1e-4, 1e-5; α = 2.1 gives ≈ 22-24°. The test guards the measured values
-    // (24.5° and 21.5°), so it catches regressions; the 25° target is not met at every t/R.
+    // t/R = 1e-3, 1e-4, 1e-5; α = 2.1 gives 27.6°, 25.2° at 1e-3, 1e-4. The test holds α = 2.1
+    // to 25° and α = 1 to the measured 24.5° (the 25° target is missed at α = 1, t/R = 1e-5).
     for (alpha, ts, min_deg) in [
         (1.0, &[1e-3, 1e-4, 1e-5][..], 24.5),
-        (2.1, &[1e-3, 1e-4][..], 21.5),
+        (2.1, &[1e-3, 1e-4][..], 25.0),
     ] {
         for &t in ts {
             let spec = CompositeSpec::new(alpha, 0.04, 5000).with_boundary_layer(t);
