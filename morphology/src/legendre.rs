@@ -1,0 +1,122 @@
+//! Membrane tension as the Legendre transform of the elastic energy (the paper: "tension is the reduced-volume
+//! derivative of the bending energies of Figure 3").
+//!
+//! # Derivation
+//! With A = A_s + A_f = 4πR², v̄ = √(36π) V/A^{3/2}, φs = A_s/A and a scale-invariant energy
+//! E = 8πB e(v̄, φs), the fluid tension at fixed V and A_s is τ = −∂E/∂A_f. Since ∂v̄/∂A = −(3/2) v̄/A and
+//! ∂φs/∂A = −φs/A,
+//!
+//! τ = (8πB/A) [ (3/2) v̄ ∂e/∂v̄ + φs ∂e/∂φs ] = 3 v̄ (B/R²) ∂e/∂v̄ + 2 φs (B/R²) ∂e/∂φs.
+//!
+//! The line energy σP does not enter: P is that of the fixed solid reference.
+
+use crate::error::{MorphologyError, Result};
+
+/// τ R²/B from the partial derivatives of e = E/(8πB): 3 v̄ ∂e/∂v̄ + 2 φs ∂e/∂φs.
+///
+/// ```
+/// // A sphere-like energy that only depends on v̄: τ R²/B = 3 v̄ e'(v̄).
+/// let t = morphology::legendre::reduced_tension(0.99, 0.02, 10.0, 0.0);
+/// assert!((t - 29.7).abs() < 1e-12);
+/// ```
+pub fn reduced_tension(
+    reduced_volume: f64,
+    solid_area_fraction: f64,
+    de_dv: f64,
+    de_dphi: f64,
+) -> f64 {
+    3.0 * reduced_volume * de_dv + 2.0 * solid_area_fraction * de_dphi
+}
+
+/// Derivative of sampled y(x) at every sample by the three-point formula for non-uniform grids (second order;
+/// one-sided at the ends). Needs at least 3 strictly increasing abscissae.
+pub fn derivative_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
+    let n = x.len();
+    if n < 3
+        || y.len() != n
+        || x.windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
+        return Err(MorphologyError::OutOfRange {
+            field: "reduced_volumes",
+            value: format!("{n} points"),
+            valid: "at least 3 strictly increasing values with one energy each".into(),
+        });
+    }
+    let d3 = |i0: usize, i: usize| {
+        let (x0, x1, x2) = (x[i0], x[i0 + 1], x[i0 + 2]);
+        let (y0, y1, y2) = (y[i0], y[i0 + 1], y[i0 + 2]);
+        let t = x[i];
+        // Derivative of the Lagrange quadratic through the three points, at t.
+        y0 * (2.0 * t - x1 - x2) / ((x0 - x1) * (x0 - x2))
+            + y1 * (2.0 * t - x0 - x2) / ((x1 - x0) * (x1 - x2))
+            + y2 * (2.0 * t - x0 - x1) / ((x2 - x0) * (x2 - x1))
+    };
+    Ok((0..n).map(|i| d3(i.clamp(1, n - 2) - 1, i)).collect())
+}
+
+/// τ R²/B along one curve e(v̄) of Figure 3 at fixed φs and α, ignoring ∂e/∂φs (which needs neighbouring φs
+/// curves; pass it through [`reduced_tension`] when it is available).
+pub fn tension_along_curve(
+    reduced_volumes: &[f64],
+    energies: &[f64],
+    solid_area_fraction: f64,
+) -> Result<Vec<f64>> {
+    let d = derivative_nonuniform(reduced_volumes, energies)?;
+    Ok(reduced_volumes
+        .iter()
+        .zip(d)
+        .map(|(&v, de)| reduced_tension(v, solid_area_fraction, de, 0.0))
+        .collect())
+}
+
+/// Converts a reduced tension τR²/B into mN/m for bending modulus B (k_BT, at 25 °C) and radius R (µm).
+pub fn tension_mn_per_m(reduced: f64, bending_kt: f64, radius_um: f64) -> f64 {
+    const KT_J: f64 = 1.380_649e-23 * 298.15;
+    let b = bending_kt * KT_J;
+    let r = radius_um * 1e-6;
+    reduced * b / (r * r) * 1e3
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivative_is_exact_for_quadratics_on_nonuniform_grids() {
+        let x = [0.98, 0.985, 0.99, 0.993, 0.996, 0.998];
+        let y: Vec<f64> = x.iter().map(|v| 3.0 * v * v - 2.0 * v + 1.0).collect();
+        let d = derivative_nonuniform(&x, &y).unwrap();
+        for (xi, di) in x.iter().zip(d) {
+            assert!((di - (6.0 * xi - 2.0)).abs() < 1e-8, "{di}");
+        }
+        assert!(derivative_nonuniform(&x[..2], &y[..2]).is_err());
+    }
+
+    /// Second-order convergence of the derivative for a divergent energy like Figure 3's, e = 1/(1 − v̄).
+    #[test]
+    fn derivative_converges_second_order() {
+        let err = |h: f64| {
+            // Stencil centred on a fixed v̄ = 0.99, non-uniform (spacings h and 1.5h).
+            let x: Vec<f64> = vec![
+                0.99 - 2.5 * h,
+                0.99 - 1.5 * h,
+                0.99,
+                0.99 + h,
+                0.99 + 2.5 * h,
+            ];
+            let y: Vec<f64> = x.iter().map(|v| 1.0 / (1.0 - v)).collect();
+            let d = derivative_nonuniform(&x, &y).unwrap();
+            (d[2] - 1.0 / (1.0 - x[2]).powi(2)).abs()
+        };
+        let order = (err(2e-3) / err(1e-3)).log2();
+        assert!((order - 2.0).abs() < 0.2, "{order}");
+    }
+
+    #[test]
+    fn unit_conversion() {
+        // B = 25 kT, R = 15 µm: B/R² = 25 · 4.11e-21 J / 2.25e-10 m² ≈ 4.6e-10 N/m = 4.6e-7 mN/m.
+        let t = tension_mn_per_m(1.0, 25.0, 15.0);
+        assert!((t - 4.574e-7).abs() < 1e-9, "{t}");
+    }
+}
