@@ -126,3 +126,19 @@ fn polygonal_line_energy_converges_to_exact_perimeter() {
         "errors {errs:?}"
     );
 }
+
+#[test]
+fn parallel_and_sequential_bending_are_bitwise_identical() {
+    let s = mesh::geodesic_sphere(16).unwrap(); // 5,120 facets: parallel by default
+    assert!(s.n_facets() >= elastic::terms::bending::PARALLEL_MIN_FACETS);
+    let x = perturbed(&flat(&s), 0.01, 9);
+    let par = BendingEnergy::new(StarKind::StarPerp, 1.0, s.n_vertices(), s.triangles()).unwrap();
+    let seq = BendingEnergy::new(StarKind::StarPerp, 1.0, s.n_vertices(), s.triangles())
+        .unwrap()
+        .with_parallel(false);
+    let (mut g1, mut g2) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+    let e1 = par.value_gradient(&x, &mut g1).unwrap();
+    let e2 = seq.value_gradient(&x, &mut g2).unwrap();
+    assert_eq!(e1.to_bits(), e2.to_bits());
+    assert!(g1.iter().zip(&g2).all(|(a, b)| a.to_bits() == b.to_bits()));
+}

@@ -22,7 +22,12 @@ use crate::kernels::star::{
 use crate::kernels::{facet, facet_hessians};
 use crate::pattern::{HessianSink, Stencils};
 use nalgebra::Vector3;
+use rayon::prelude::*;
 use std::sync::Mutex;
+
+/// Meshes with at least this many facets evaluate value and gradient with rayon (see
+/// [`BendingEnergy::with_parallel`]).
+pub const PARALLEL_MIN_FACETS: usize = 4096;
 
 /// One facet incident on a vertex: which facet, the vertex's position in it, and the star-local
 /// indices of the facet's three vertices.
@@ -33,15 +38,31 @@ struct Incidence {
     local: [u16; 3],
 }
 
+/// Star sums and partial derivatives of one vertex.
+#[derive(Debug, Clone, Copy, Default)]
+struct VertexState {
+    f: Vector3<f64>,
+    n: Vector3<f64>,
+    a: f64,
+    energy: f64,
+    lambda: Vector3<f64>,
+    mu: Vector3<f64>,
+    alpha: f64,
+}
+
+/// One facet's contributions to the star sums of its three vertices: `F^{(r)}`, `u/6`, `A_f`.
+#[derive(Debug, Clone, Copy, Default)]
+struct FacetTerms {
+    f: [Vector3<f64>; 3],
+    n: Vector3<f64>,
+    a: f64,
+}
+
 #[derive(Debug, Default)]
 struct Scratch {
-    f: Vec<Vector3<f64>>,
-    n: Vec<Vector3<f64>>,
-    a: Vec<f64>,
-    lambda: Vec<Vector3<f64>>,
-    mu: Vec<Vector3<f64>>,
-    alpha: Vec<f64>,
-    energy: Vec<f64>,
+    vs: Vec<VertexState>,
+    ft: Vec<FacetTerms>,
+    fg: Vec<[Vector3<f64>; 3]>,
     jac: Vec<f64>,
     tmp: Vec<f64>,
     local: Vec<f64>,
@@ -69,6 +90,7 @@ pub struct BendingEnergy {
     inc_ptr: Vec<usize>,
     inc: Vec<Incidence>,
     max_star: usize,
+    parallel: bool,
     scratch: Mutex<Scratch>,
 }
 
@@ -136,13 +158,9 @@ impl BendingEnergy {
         let n = n_vertices;
         let d = 3 * max_star;
         let scratch = Scratch {
-            f: vec![Vector3::zeros(); n],
-            n: vec![Vector3::zeros(); n],
-            a: vec![0.0; n],
-            lambda: vec![Vector3::zeros(); n],
-            mu: vec![Vector3::zeros(); n],
-            alpha: vec![0.0; n],
-            energy: vec![0.0; n],
+            vs: vec![VertexState::default(); n],
+            ft: vec![FacetTerms::default(); facets.len()],
+            fg: vec![[Vector3::zeros(); 3]; facets.len()],
             jac: vec![0.0; 7 * d],
             tmp: vec![0.0; 7 * d],
             local: vec![0.0; d * d],
@@ -157,8 +175,17 @@ impl BendingEnergy {
             inc_ptr,
             inc,
             max_star,
+            parallel: facets.len() >= PARALLEL_MIN_FACETS,
             scratch: Mutex::new(scratch),
         })
+    }
+
+    /// Run the facet and vertex sweeps of value and gradient on rayon's thread pool (`true`) or
+    /// on the calling thread (`false`). The default is parallel from [`PARALLEL_MIN_FACETS`]
+    /// facets on; results are bitwise identical either way (every sum is sequential per vertex).
+    pub fn with_parallel(mut self, parallel: bool) -> Self {
+        self.parallel = parallel;
+        self
     }
 
     /// The discretisation.
@@ -188,10 +215,7 @@ impl BendingEnergy {
 
     /// Star sums `(F, N, A)` per vertex, then `e_v` and its partials; returns `Σ e_v` (per unit B).
     fn accumulate(&self, x: &[f64], s: &mut Scratch) -> f64 {
-        s.f.iter_mut().for_each(|v| *v = Vector3::zeros());
-        s.n.iter_mut().for_each(|v| *v = Vector3::zeros());
-        s.a.iter_mut().for_each(|v| *v = 0.0);
-        for &f in &self.facets {
+        let facet_pass = |(t, &f): (&mut FacetTerms, &[u32; 3])| {
             let p = facet::gather(x, f);
             let p0 = Vector3::new(p[0], p[1], p[2]);
             let p1 = Vector3::new(p[3], p[4], p[5]);
@@ -199,33 +223,48 @@ impl BendingEnergy {
             let u = (p1 - p0).cross(&(p2 - p0));
             let norm = u.norm();
             let half_n = u * (0.5 / norm);
-            let nv = u / 6.0;
-            let area = 0.5 * norm;
-            let e = [p2 - p1, p0 - p2, p1 - p0];
-            for r in 0..3 {
-                let v = f[r] as usize;
-                s.f[v] += half_n.cross(&e[r]);
-                s.n[v] += nv;
-                s.a[v] += area;
-            }
+            t.f = [
+                half_n.cross(&(p2 - p1)),
+                half_n.cross(&(p0 - p2)),
+                half_n.cross(&(p1 - p0)),
+            ];
+            t.n = u / 6.0;
+            t.a = 0.5 * norm;
+        };
+        let ft = &mut s.ft;
+        if self.parallel {
+            ft.par_iter_mut()
+                .zip(self.facets.par_iter())
+                .for_each(facet_pass);
+        } else {
+            ft.iter_mut().zip(self.facets.iter()).for_each(facet_pass);
         }
-        let mut total = 0.0;
-        for v in 0..self.n_vertices {
-            if self.inc_ptr[v] == self.inc_ptr[v + 1] {
-                s.energy[v] = 0.0;
-                s.lambda[v] = Vector3::zeros();
-                s.mu[v] = Vector3::zeros();
-                s.alpha[v] = 0.0;
-                continue;
+        let ft = &s.ft;
+        let vertex_pass = |(v, st): (usize, &mut VertexState)| {
+            let mut w = VertexState::default();
+            let incs = &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]];
+            for inc in incs {
+                let t = &ft[inc.facet as usize];
+                w.f += t.f[inc.role as usize];
+                w.n += t.n;
+                w.a += t.a;
             }
-            let (e, l, m, a) = vertex_energy_gradient(self.kind, &s.f[v], &s.n[v], s.a[v]);
-            s.energy[v] = e;
-            s.lambda[v] = l;
-            s.mu[v] = m;
-            s.alpha[v] = a;
-            total += e;
+            if !incs.is_empty() {
+                let (e, l, m, a) = vertex_energy_gradient(self.kind, &w.f, &w.n, w.a);
+                w.energy = e;
+                w.lambda = l;
+                w.mu = m;
+                w.alpha = a;
+            }
+            *st = w;
+        };
+        if self.parallel {
+            s.vs.par_iter_mut().enumerate().for_each(vertex_pass);
+        } else {
+            s.vs.iter_mut().enumerate().for_each(vertex_pass);
         }
-        total
+        // sequential sum: reproducible to the last bit whatever the thread count
+        s.vs.iter().map(|w| w.energy).sum()
     }
 
     /// Energy of each vertex star, `B e_v`, into `out` (length `n_vertices`). Summing gives the
@@ -234,8 +273,8 @@ impl BendingEnergy {
         check_len("positions", x, self.n_vertices)?;
         let mut s = self.lock();
         self.accumulate(x, &mut s);
-        for (o, e) in out.iter_mut().zip(&s.energy) {
-            *o = self.modulus * e;
+        for (o, w) in out.iter_mut().zip(&s.vs) {
+            *o = self.modulus * w.energy;
         }
         Ok(())
     }
@@ -245,7 +284,7 @@ impl BendingEnergy {
         check_len("positions", x, self.n_vertices)?;
         let mut s = self.lock();
         self.accumulate(x, &mut s);
-        out.iter_mut().zip(&s.a).for_each(|(o, a)| *o = *a);
+        out.iter_mut().zip(&s.vs).for_each(|(o, w)| *o = w.a);
         Ok(())
     }
 
@@ -256,10 +295,10 @@ impl BendingEnergy {
         let mut s = self.lock();
         self.accumulate(x, &mut s);
         for (v, o) in out.iter_mut().enumerate() {
-            let (f, n) = (s.f[v], s.n[v]);
+            let (f, n) = (s.vs[v].f, s.vs[v].n);
             *o = match self.kind {
                 StarKind::StarPerp => 0.5 * f.dot(&n) / n.norm_squared(),
-                StarKind::Cotangent => 1.5 * f.norm() / s.a[v] * f.dot(&n).signum(),
+                StarKind::Cotangent => 1.5 * f.norm() / s.vs[v].a * f.dot(&n).signum(),
             };
         }
         Ok(())
@@ -285,17 +324,42 @@ impl Functional for BendingEnergy {
     fn add_gradient(&self, x: &[f64], scale: f64, grad: &mut [f64]) -> Result<f64> {
         check_len("positions", x, self.n_vertices)?;
         check_len("gradient", grad, self.n_vertices)?;
-        let mut s = self.lock();
-        let e = finite(self.name(), self.modulus * self.accumulate(x, &mut s))?;
+        let mut guard = self.lock();
+        let s = &mut *guard;
+        let e = finite(self.name(), self.modulus * self.accumulate(x, s))?;
         let sc = scale * self.modulus;
-        for &f in &self.facets {
-            let p = facet::gather(x, f);
-            let [a, b, c] = f.map(|v| v as usize);
-            let lambda = [s.lambda[a], s.lambda[b], s.lambda[c]];
-            let mu = s.mu[a] + s.mu[b] + s.mu[c];
-            let alpha = s.alpha[a] + s.alpha[b] + s.alpha[c];
-            let g = facet_adjoint_gradient(&p, &lambda, &mu, alpha);
-            facet::scatter(grad, f, &g, sc);
+        let vs = &s.vs;
+        let facet_pass = |(g, &f): (&mut [Vector3<f64>; 3], &[u32; 3])| {
+            let [a, b, c] = f.map(|v| &vs[v as usize]);
+            let lambda = [a.lambda, b.lambda, c.lambda];
+            *g = facet_adjoint_gradient(
+                &facet::gather(x, f),
+                &lambda,
+                &(a.mu + b.mu + c.mu),
+                a.alpha + b.alpha + c.alpha,
+            );
+        };
+        if self.parallel {
+            s.fg.par_iter_mut()
+                .zip(self.facets.par_iter())
+                .for_each(facet_pass);
+        } else {
+            s.fg.iter_mut().zip(self.facets.iter()).for_each(facet_pass);
+        }
+        let fg = &s.fg;
+        let gather = |(v, out): (usize, &mut [f64])| {
+            let mut acc = Vector3::zeros();
+            for inc in &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]] {
+                acc += fg[inc.facet as usize][inc.role as usize];
+            }
+            out[0] += sc * acc.x;
+            out[1] += sc * acc.y;
+            out[2] += sc * acc.z;
+        };
+        if self.parallel {
+            grad.par_chunks_mut(3).enumerate().for_each(gather);
+        } else {
+            grad.chunks_mut(3).enumerate().for_each(gather);
         }
         Ok(e)
     }
@@ -333,7 +397,7 @@ impl Functional for BendingEnergy {
                     }
                 }
             }
-            let g = vertex_energy_hessian(self.kind, &s.f[v], &s.n[v], s.a[v]);
+            let g = vertex_energy_hessian(self.kind, &s.vs[v].f, &s.vs[v].n, s.vs[v].a);
             // tmp = G J (7 × d)
             let tmp = &mut s.tmp[..7 * d];
             for r in 0..7 {
@@ -360,9 +424,9 @@ impl Functional for BendingEnergy {
         // second-order part: Hessian of the facet adjoints
         for (fi, &f) in self.facets.iter().enumerate() {
             let [i, j, k] = f.map(|v| v as usize);
-            let lambda = [s.lambda[i], s.lambda[j], s.lambda[k]];
-            let mu = s.mu[i] + s.mu[j] + s.mu[k];
-            let alpha = s.alpha[i] + s.alpha[j] + s.alpha[k];
+            let lambda = [s.vs[i].lambda, s.vs[j].lambda, s.vs[k].lambda];
+            let mu = s.vs[i].mu + s.vs[j].mu + s.vs[k].mu;
+            let alpha = s.vs[i].alpha + s.vs[j].alpha + s.vs[k].alpha;
             let h = facet_hessians::star_adjoint(&facet::gather(x, f), &lambda, &mu, alpha) * b;
             sink.add(self.n_vertices + fi, h.as_slice());
         }
