@@ -87,6 +87,11 @@ pub fn delta_t_max_eq7_k(cooling_rate_c_per_s: f64, k_double_prime_per_s: f64) -
 
 /// Eq 9: τ_max = ΔT_max K_a ΔA^{f-s} c / (S_liq (1 − z_A)) (mN/m), written with the signs that make
 /// it positive on cooling (the paper's (dT/dt)/(z_A − 1) has two negative factors).
+///
+/// The paper's 34 mN/m (70 wt%) and 2.9 mN/m (30 wt%) for a 30 µm vesicle at 0.3 °C/min come from
+/// its own polynomial liquidus. The `phase` crate's default (monotone cubic) liquidus has
+/// S_liq = 10.2 K at z = 0.714 (70 wt%) and 44.1 K at z = 0.315 (30 wt%), which give 35.8 and
+/// 3.46 mN/m (ΔT_max = 3.89 K); the paper's values correspond to S_liq ≈ 10.8 K and ≈ 53 K.
 pub fn tau_max_eq9_mn_per_m(
     props: &PhysicalProperties,
     delta_t_max_k: f64,

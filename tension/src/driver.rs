@@ -151,7 +151,18 @@ pub(crate) fn drive(
         if seg_end <= t {
             continue;
         }
-        let mut f0 = ev.rhs(t, y)?;
+        // f on this segment's side of its start: dφs/dT jumps at the liquidus and the phase model
+        // returns the two-phase value there, right for cooling; when heating out of the two-phase
+        // region evaluate just inside the segment instead
+        let mut f0 = if problem.cooling().rate_c_per_s(t) > 0.0
+            && (problem.cooling().temperature_c(t) - problem.membrane().liquidus_temperature_c())
+                .abs()
+                < 1e-9
+        {
+            ev.rhs(t + 1e-9 * (seg_end - t), y)?
+        } else {
+            ev.rhs(t, y)?
+        };
         while t < seg_end {
             let stop = seg_end.min(outputs.get(next_out).copied().unwrap_or(end));
             let mut h_try = h.min(seg_end - seg_start);

@@ -382,3 +382,21 @@ fn bad_input_is_a_named_error() {
     .unwrap_err();
     assert!(matches!(e, TensionError::StepLimit { .. }));
 }
+
+/// A user table that heats back out of the two-phase region: the run crosses the liquidus twice
+/// (both are breakpoints), tension relaxes on heating, and the two solvers agree.
+#[test]
+fn table_heating_back_across_the_liquidus() {
+    let p = problem(
+        sharp(),
+        30.0,
+        CoolingProgram::table(&[(0.0, 40.0), (1200.0, 34.0), (2400.0, 40.0)]).unwrap(),
+    );
+    assert!(p.segment_times_s().len() >= 4);
+    let a = solve_convolution(&p, &SolverOptions::with_rtol(1e-11)).unwrap();
+    let b = solve_rodas4(&p, &SolverOptions::with_rtol(1e-11)).unwrap();
+    assert!(max_rel_diff(&b, &a) < 1e-9, "{:e}", max_rel_diff(&b, &a));
+    // heating expands A_eq: the vesicle goes floppy, u < 0 is the areal strain of a flaccid
+    // vesicle in this model (eq 5 does not clip at zero tension)
+    assert!(a.final_strain() < a.max_strain());
+}
