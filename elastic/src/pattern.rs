@@ -1,6 +1,6 @@
 //! Sparse Hessian pattern: built once per topology, refilled in place every iteration.
 //!
-//! A [`Functional`](crate::Functional) declares its *elements* (stencils: the list of vertices
+//! A [`Functional`] declares its *elements* (stencils: the list of vertices
 //! a local Hessian couples, e.g. the 3 vertices of a facet or the closed star of a vertex) once.
 //! [`HessianPattern::new`] merges the stencils of several functionals into one symmetric pattern
 //! over the `3 n` coordinates (vertex `v` owns rows `3v, 3v+1, 3v+2`), stored as the **upper
