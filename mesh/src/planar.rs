@@ -146,9 +146,15 @@ fn refine_to_size(
                 "size refinement needs more than {max_vertices} vertices per wedge: increase the outline edge length or lower the target facet count"
             )));
         }
+        let before = cdt.num_vertices();
         for p in new_points {
             cdt.insert(p)
                 .map_err(|e| MeshError::Generation(format!("insertion failed: {e:?}")))?;
+        }
+        if cdt.num_vertices() == before {
+            // Every centroid coincided with an existing vertex (degenerate faces): no progress
+            // is possible, and the angle refinement takes over.
+            return Ok(());
         }
     }
     Err(MeshError::Generation(
