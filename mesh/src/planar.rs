@@ -228,9 +228,40 @@ fn smooth(points: &mut [[f64; 2]], flags: &[u8], triangles: &[[u32; 3]], len_b: 
 }
 
 /// Triangulates the wedge bounded by `constraints` (which must include the hull), grading the
-/// edge length to `size`, improving angles (`angle_deg`) and averaging vertices.
+/// edge length to `size`, improving angles (`angle_deg`) and averaging vertices. A panic inside
+/// the triangulation library (a degenerate configuration) is returned as an error.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn mesh_wedge(
+    points: Vec<[f64; 2]>,
+    flags: Vec<u8>,
+    constraints: &[[usize; 2]],
+    size: &dyn Fn([f64; 2]) -> f64,
+    smoothing_passes: usize,
+    angle_deg: f64,
+    max_vertices: usize,
+    len_b: f64,
+) -> Result<PlanarMesh> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        mesh_wedge_inner(
+            points,
+            flags,
+            constraints,
+            size,
+            smoothing_passes,
+            angle_deg,
+            max_vertices,
+            len_b,
+        )
+    }))
+    .unwrap_or_else(|_| {
+        Err(MeshError::Generation(
+            "the planar triangulation failed on a degenerate configuration".to_string(),
+        ))
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn mesh_wedge_inner(
     points: Vec<[f64; 2]>,
     mut flags: Vec<u8>,
     constraints: &[[usize; 2]],
