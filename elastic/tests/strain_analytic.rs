@@ -152,3 +152,27 @@ fn bad_strain_parameters_are_errors() {
     let err = StrainModuli::new(-1.0, NU).unwrap_err();
     assert!(err.to_string().contains("young_modulus"), "{err}");
 }
+
+#[test]
+fn strain_hand_hessian_equals_dual_number_hessian() {
+    use elastic::kernels::strain::energy_hessian;
+    let (r, rf) = reference();
+    let m = StrainModuli::new(Y, NU).unwrap();
+    let mut rng = Rng(10);
+    for _ in 0..50 {
+        let p: [f64; 9] = std::array::from_fn(|i| r[i] + 0.3 * rng.sym());
+        let (_, _, h) = hessian(|q| energy(&q, &rf, &m), &p);
+        let hh = energy_hessian(&p, &rf, &m);
+        let scale = h.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+        for i in 0..9 {
+            for j in 0..9 {
+                assert!(
+                    (hh[(i, j)] - h[i][j]).abs() <= 1e-12 * scale,
+                    "({i},{j}): {} vs {}",
+                    hh[(i, j)],
+                    h[i][j]
+                );
+            }
+        }
+    }
+}

@@ -149,3 +149,62 @@ pub fn energy_gradient(
     let g2 = 2.0 * (s12 * e1 + s22 * e2);
     (e, [-(g1 + g2), g1, g2])
 }
+
+/// Strain energy as a function of the current Gram entries `(f11, f12, f22)` (a quadratic),
+/// generic over the scalar.
+pub fn energy_from_gram<T: Real>(g: [T; 3], r: &StrainReference, m: &StrainModuli) -> T {
+    let [f11, f12, f22] = g;
+    let [q11, q12, q22] = r.q;
+    let m11 = f11 * q11 + f12 * q12;
+    let m12 = f11 * q12 + f12 * q22;
+    let m21 = f12 * q11 + f22 * q12;
+    let m22 = f12 * q12 + f22 * q22;
+    let a = m11 - 1.0;
+    let d = m22 - 1.0;
+    let tr_c = (a + d) * 0.5;
+    let tr_c2 = (a * a + m12 * m21 * 2.0 + d * d) * 0.25;
+    (tr_c2 + tr_c * tr_c * m.c) * (m.k * r.area0)
+}
+
+/// Hessian of the strain energy of one facet (9×9, vertex-major), through the Gram entries:
+/// `Jᵀ E_φφ J + Σ E_φ ∇²φ` with `φ = (e1·e1, e1·e2, e2·e2)`, `e_i = p_i − p0`.
+pub fn energy_hessian(
+    p: &[f64; 9],
+    r: &StrainReference,
+    m: &StrainModuli,
+) -> super::facet_hessians::M9 {
+    use nalgebra::{Matrix3, SMatrix};
+    let p0 = Vector3::new(p[0], p[1], p[2]);
+    let e1 = Vector3::new(p[3], p[4], p[5]) - p0;
+    let e2 = Vector3::new(p[6], p[7], p[8]) - p0;
+    let phi = [e1.dot(&e1), e1.dot(&e2), e2.dot(&e2)];
+    let (_, g, h) = super::hessian(|y| energy_from_gram(y, r, m), &phi);
+    // J: ∂φ/∂(e1, e2), 3×6
+    let mut j = SMatrix::<f64, 3, 6>::zeros();
+    j.fixed_view_mut::<1, 3>(0, 0)
+        .copy_from(&(2.0 * e1).transpose());
+    j.fixed_view_mut::<1, 3>(1, 0).copy_from(&e2.transpose());
+    j.fixed_view_mut::<1, 3>(1, 3).copy_from(&e1.transpose());
+    j.fixed_view_mut::<1, 3>(2, 3)
+        .copy_from(&(2.0 * e2).transpose());
+    let hphi = nalgebra::Matrix3::from_fn(|a, b| h[a][b]);
+    let mut he = j.transpose() * hphi * j;
+    let i = Matrix3::<f64>::identity();
+    let blocks = [
+        (0, 0, 2.0 * g[0]),
+        (0, 3, g[1]),
+        (3, 0, g[1]),
+        (3, 3, 2.0 * g[2]),
+    ];
+    for (r0, c0, w) in blocks {
+        let mut v = he.fixed_view_mut::<3, 3>(r0, c0);
+        v += i * w;
+    }
+    // (e1, e2) = T p with T = [[−I, I, 0], [−I, 0, I]]
+    let mut t = SMatrix::<f64, 6, 9>::zeros();
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-i));
+    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&i);
+    t.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-i));
+    t.fixed_view_mut::<3, 3>(3, 6).copy_from(&i);
+    t.transpose() * he * t
+}

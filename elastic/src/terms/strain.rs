@@ -1,10 +1,11 @@
 //! Solid strain energy summed over the solid facets (eq S6A, Surface Evolver `linear_elastic`).
 
-use super::flat9;
 use crate::error::{ElasticError, Result};
 use crate::functional::{check_facets, check_len, finite, Functional};
-use crate::kernels::strain::{energy, energy_gradient, StrainModuli, StrainReference};
-use crate::kernels::{facet, hessian};
+use crate::kernels::facet;
+use crate::kernels::strain::{
+    energy, energy_gradient, energy_hessian, StrainModuli, StrainReference,
+};
 use crate::pattern::{HessianSink, Stencils};
 
 /// `Σ_{solid f} Y A₀,f/(2(1+ν)) (Tr C_f² + ν (Tr C_f)²/(1−ν))`, with the reference shapes fixed at
@@ -137,8 +138,8 @@ impl Functional for StrainEnergy {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, (&f, r)) in self.facets.iter().zip(&self.reference).enumerate() {
-            let (_, _, h) = hessian(|p| energy(&p, r, &self.moduli), &facet::gather(x, f));
-            sink.add(e, &flat9(&h));
+            let h = energy_hessian(&facet::gather(x, f), r, &self.moduli);
+            sink.add(e, h.as_slice());
         }
         Ok(())
     }
