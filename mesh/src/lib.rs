@@ -31,6 +31,15 @@
 //!   `read_obj`, `write_fe` (Surface Evolver datafile; [`io::FeOptions`] carries extra header
 //!   text such as quantity declarations and per-facet method instance names).
 //! - [`MeshError`]: the crate's error enum.
+//!
+//! # Known limitations (measured)
+//! - Surface Evolver's `h = ½ F·N/N·N` normalises by the barycentric area; on icospheres its
+//!   area-weighted mean and `Σ h² A/3` converge at O(h²), but its pointwise maximum error stays
+//!   ≈ 0.146/R at the 12 valence-5 vertices. The cotangent form converges pointwise at O(h²).
+//! - The outline is sampled uniformly at `h0`; the notches of strongly petaled outlines
+//!   (radius of curvature 0.005 r0 at α = 3.5) are not resolved, and facets touching the
+//!   outline there reach ≈ 17-20° (25°+ for α ≤ 2.1 with the boundary-layer band, except
+//!   24.9° at α = 1, t/R = 1e-5). The whole mesh stays above 12° (property test).
 
 pub mod composite;
 pub mod error;

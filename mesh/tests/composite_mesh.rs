@@ -200,3 +200,31 @@ proptest! {
         prop_assert!(m.surface.min_angle().to_degrees() > 12.0, "min angle {}", m.surface.min_angle().to_degrees());
     }
 }
+
+#[test]
+fn reference_metric_is_the_flat_unstrained_solid() {
+    // The reference (eq S6A's unstrained state) is the generated flat solid: its form factors
+    // equal the current ones, and a moved surface keeps the reference.
+    let mut m = composite_vesicle(&CompositeSpec::new(1.7, 0.08, 3000)).unwrap();
+    let solid: Vec<usize> = (0..m.surface.n_facets())
+        .filter(|&f| m.surface.regions()[f] == Region::Solid)
+        .collect();
+    assert!(!solid.is_empty());
+    for &f in &solid {
+        let now = geometry::form_factors(m.surface.positions(), m.surface.triangles()[f]);
+        assert_eq!(m.reference_form_factors(f), now);
+        let [s11, s12, s22] = now;
+        // Gram matrix of a non-degenerate triangle: positive definite.
+        assert!(s11 > 0.0 && s22 > 0.0 && s11 * s22 - s12 * s12 > 0.0);
+    }
+    for p in m.surface.positions_mut() {
+        p.z += 0.1 * p.x * p.x;
+    }
+    let f = solid[0];
+    let moved = geometry::form_factors(m.surface.positions(), m.surface.triangles()[f]);
+    assert_ne!(m.reference_form_factors(f), moved);
+    assert_eq!(
+        m.reference_form_factors(f),
+        geometry::form_factors(&m.reference_positions, m.surface.triangles()[f])
+    );
+}
