@@ -54,7 +54,24 @@
 //!   generic over the scalar for exact dual-number derivatives;
 //! * [`terms`] — [`BendingEnergy`], [`StrainEnergy`], [`LineEnergy`], [`FacetArea`],
 //!   [`EnclosedVolume`], [`Total`];
-//! * [`pattern`] — [`HessianPattern`], [`HessianSink`], [`Stencils`].
+//! * [`pattern`] — [`HessianPattern`], [`HessianSink`], [`Stencils`];
+//! * [`model`] — [`Model`]: the composite-vesicle problem on a `mesh` surface (energy
+//!   [`Total`] of bending, strain and line energy; constraints `A_solid`, `A_fluid`, `V`) and
+//!   [`Parameters`] in reduced units;
+//! * [`diagnostics`] — Gaussian curvature by vertex class, energy split (fluid bending, solid
+//!   bending, strain, line), per-vertex densities for VTK;
+//! * [`evolver`] — the Surface Evolver cross-check ([`evolver::compare`],
+//!   [`evolver::standard_report`] for `cargo xtask compare-evolver`).
+//!
+//! # Threads and exactness
+//! Bending value and gradient run their facet and vertex sweeps on rayon's pool from
+//! [`terms::bending::PARALLEL_MIN_FACETS`] facets (`BendingEnergy::with_parallel(false)` keeps
+//! them on the caller's thread; the results are bitwise identical, every sum being sequential).
+//! Everything else is sequential. Terms keep their scratch buffers behind a mutex, so concurrent
+//! calls on one term are serialised, not wrong. Hessians are exact: hand-derived per-element
+//! second derivatives (through the bilinear facet area vector and the Gram matrix), each tested
+//! against forward-mode dual numbers (`num-dual`) of the generic kernels, and the assembled
+//! Hessian-vector products against finite differences of the gradient.
 
 // Index loops over small fixed-size blocks read more clearly than iterator chains here.
 #![allow(clippy::needless_range_loop)]
