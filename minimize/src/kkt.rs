@@ -122,7 +122,7 @@ impl Ppcg {
     ///
     /// The first (bordered) solve is accepted as reliable when it meets the
     /// linearised constraints C d₀ = −c to 1e-7 relative, up to an absolute error of
-    /// `step_slack` in d₀ and `c_slack[k]` in constraint k: a factor nearly singular
+    /// `step_slack` (1e-12 of the coordinates' size) in d₀ and `c_slack[k]` in constraint k: a factor nearly singular
     /// along a constraint direction loses that through cancellation in
     /// d₀ = G⁻¹(−g) − Y v, and the caller then raises the shift.
     #[allow(clippy::too_many_arguments)]

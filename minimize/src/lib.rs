@@ -51,6 +51,7 @@ mod kkt;
 mod pattern;
 mod problem;
 mod solver;
+pub mod vesicle;
 
 pub use error::MinimizeError;
 pub use factor::ShiftedCholesky;
@@ -60,5 +61,6 @@ pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, Term};
 pub use solver::{Counts, IterationRecord, Minimizer, Outcome, Settings, State, StepKind};
+pub use vesicle::{ElasticFunction, FoldGuard, VesicleProblem, VesicleReport};
 
 pub use faer::Par;

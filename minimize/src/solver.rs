@@ -773,7 +773,7 @@ impl Minimizer {
                     &self.residuals,
                     self.settings.max_cg_iterations,
                     self.settings.cg_tolerance,
-                    1e-2 * self.settings.step_tolerance,
+                    1e-12 * (1.0 + norm_inf(x)),
                     &c_slack,
                     &mut d,
                 );

@@ -1,0 +1,386 @@
+//! The vesicle problem of SI section 4, step 5: the `elastic` energies (bending on every
+//! vertex, strain on the solid, line tension on the boundary) at fixed A\_solid, A\_fluid
+//! and V, as a [`Problem`] for the [`crate::Minimizer`].
+//!
+//! - [`ElasticFunction`] adapts any [`elastic::Functional`] to [`SmoothFunction`] (its own
+//!   Hessian pattern, computed once).
+//! - [`VesicleProblem`] builds the problem on a [`mesh::Surface`]: the strain term is
+//!   built with Y = 1 and weighted by Y, so stiffness continuation is a weight change
+//!   ([`VesicleProblem::set_young_modulus`]); the rigid-body modes are gauge-fixed
+//!   ([`crate::rigid_body_gauge`]); the inertia-control metric M is the lumped vertex
+//!   area (star area / 3); a [`FoldGuard`] rejects trial configurations with a
+//!   degenerate facet or a fold (adjacent facet normals more than 90° apart), which
+//!   the line search then backs away from (typed error `Tangled` at the start).
+//!
+//! Tangential modes: in the fluid the energy barely changes when vertices slide along
+//! the surface. Here they are handled by the inertia control (a shift δM makes the
+//! factor positive definite) and by projected CG, which only recovers the Newton step
+//! in directions where the reduced Hessian has curvature; nearly flat tangential
+//! directions get the regularised step. No mesh-quality term is added, so the energy
+//! minimised is exactly the paper's.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use elastic::{
+    flatten, region_facets, BendingEnergy, EnclosedVolume, FacetArea, Functional, HessianPattern,
+    LineEnergy, Parameters, StrainEnergy,
+};
+use mesh::{Region, Surface, VertexClass};
+use nalgebra::Vector3;
+
+use crate::error::MinimizeError;
+use crate::function::SmoothFunction;
+use crate::gauge::rigid_body_gauge;
+use crate::problem::Problem;
+
+fn elastic_err(e: elastic::ElasticError) -> MinimizeError {
+    MinimizeError::BadFunction {
+        name: "elastic".into(),
+        reason: e.to_string(),
+    }
+}
+
+/// An [`elastic::Functional`] seen as a [`SmoothFunction`] over the 3n coordinates.
+pub struct ElasticFunction {
+    inner: Arc<dyn Functional>,
+    pattern: HessianPattern,
+}
+
+impl ElasticFunction {
+    /// Wraps `inner`, computing its Hessian pattern once.
+    pub fn new(inner: Arc<dyn Functional>) -> Result<Self, MinimizeError> {
+        let pattern =
+            HessianPattern::new(inner.n_vertices(), &[inner.as_ref()]).map_err(elastic_err)?;
+        Ok(Self { inner, pattern })
+    }
+}
+
+impl SmoothFunction for ElasticFunction {
+    fn dim(&self) -> usize {
+        3 * self.inner.n_vertices()
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let cp = self.pattern.col_ptr();
+        let ri = self.pattern.row_idx();
+        (0..cp.len() - 1)
+            .flat_map(|c| ri[cp[c]..cp[c + 1]].iter().map(move |&r| (r, c)))
+            .collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.inner.value(x).unwrap_or(f64::NAN)
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+        if self.inner.add_gradient(x, 1.0, g).is_err() {
+            g.fill(f64::NAN);
+        }
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        h.fill(0.0);
+        let ok = self
+            .pattern
+            .sink(0, 1.0, h)
+            .and_then(|mut sink| self.inner.add_hessian(x, &mut sink));
+        if ok.is_err() {
+            h.fill(f64::NAN);
+        }
+    }
+}
+
+/// A zero energy whose [`SmoothFunction::check`] rejects folded or degenerate meshes.
+pub struct FoldGuard {
+    dim: usize,
+    triangles: Vec<[u32; 3]>,
+    edge_facets: Vec<[u32; 2]>,
+}
+
+impl FoldGuard {
+    /// Guard for `surface`'s topology.
+    pub fn new(surface: &Surface) -> Self {
+        Self {
+            dim: 3 * surface.n_vertices(),
+            triangles: surface.triangles().to_vec(),
+            edge_facets: surface.topology().edge_facets().to_vec(),
+        }
+    }
+    fn normal(&self, x: &[f64], f: usize) -> Vector3<f64> {
+        let p = |v: u32| {
+            Vector3::new(
+                x[3 * v as usize],
+                x[3 * v as usize + 1],
+                x[3 * v as usize + 2],
+            )
+        };
+        let [a, b, c] = self.triangles[f];
+        (p(b) - p(a)).cross(&(p(c) - p(a)))
+    }
+}
+
+impl SmoothFunction for FoldGuard {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        Vec::new()
+    }
+    fn value(&self, _x: &[f64]) -> f64 {
+        0.0
+    }
+    fn gradient(&self, _x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+    }
+    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+    fn check(&self, x: &[f64]) -> Result<(), String> {
+        for (f, _) in self.triangles.iter().enumerate() {
+            let n = self.normal(x, f);
+            if !(n.norm() > 1e-300) {
+                return Err(format!("facet {f} is degenerate"));
+            }
+        }
+        for (e, &[l, r]) in self.edge_facets.iter().enumerate() {
+            let (nl, nr) = (self.normal(x, l as usize), self.normal(x, r as usize));
+            if nl.dot(&nr) < 0.0 {
+                return Err(format!("fold at edge {e} (facets {l}, {r} inverted)"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reported quantities of a vesicle state (issue 6, JSON `"vesicle"`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VesicleReport {
+    /// Total energy / (8πB).
+    pub energy_over_8pi_b: f64,
+    /// Bending energy of the fluid vertices (and half of the boundary vertices) / (8πB).
+    pub bending_fluid_over_8pi_b: f64,
+    /// Bending energy of the solid-interior vertices (and half the boundary) / (8πB).
+    pub bending_solid_over_8pi_b: f64,
+    /// Strain energy / (8πB).
+    pub strain_over_8pi_b: f64,
+    /// Reduced volume √(36π) V / A^{3/2}.
+    pub reduced_volume: f64,
+    /// A\_solid / A.
+    pub solid_area_fraction: f64,
+    /// Σ of angle deficits over solid-interior vertices (integrated Gaussian curvature).
+    pub solid_gaussian_curvature: f64,
+}
+
+/// The energy problem of a (composite) vesicle on a fixed mesh.
+pub struct VesicleProblem {
+    /// The problem handed to the minimiser.
+    pub problem: Problem,
+    surface: Surface,
+    bending: Arc<BendingEnergy>,
+    bending_modulus: f64,
+    strain: Option<(usize, Arc<StrainEnergy>)>,
+    volume_index: usize,
+    area_indices: Vec<usize>,
+    total_area: f64,
+}
+
+impl std::fmt::Debug for VesicleProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VesicleProblem")
+            .field("problem", &self.problem)
+            .field("total_area", &self.total_area)
+            .finish()
+    }
+}
+
+impl VesicleProblem {
+    /// The problem on `surface` with the solid's flat `reference` positions (one per
+    /// vertex; fluid entries unused), parameters `p`, and targets A\_solid and A\_fluid
+    /// equal to the reference solid area and the current fluid area, V set by
+    /// `reduced_volume` v̄ = √(36π) V / A^{3/2}. Without solid facets the problem is a
+    /// fluid vesicle (no strain term, no solid-area constraint).
+    pub fn new(
+        surface: &Surface,
+        reference: &[Vector3<f64>],
+        p: &Parameters,
+        reduced_volume: f64,
+    ) -> Result<Self, MinimizeError> {
+        if !(reduced_volume > 0.0 && reduced_volume <= 1.0) {
+            return Err(MinimizeError::InvalidInput {
+                field: "reduced_volume",
+                value: reduced_volume.to_string(),
+                expected: "in (0, 1]",
+            });
+        }
+        if !(p.young_modulus >= 0.0 && p.young_modulus.is_finite()) {
+            return Err(MinimizeError::InvalidInput {
+                field: "young_modulus",
+                value: p.young_modulus.to_string(),
+                expected: "finite and >= 0",
+            });
+        }
+        let n = surface.n_vertices();
+        let dim = 3 * n;
+        let x = flatten(surface.positions());
+        let solid = region_facets(surface, Region::Solid);
+        let fluid = region_facets(surface, Region::Fluid);
+        let mut problem = Problem::new(dim)?;
+        let bending = Arc::new(
+            BendingEnergy::new(p.bending, p.bending_modulus, n, surface.triangles())
+                .map_err(elastic_err)?,
+        );
+        problem.add_term(
+            "bending",
+            Box::new(ElasticFunction::new(bending.clone())?),
+            1.0,
+        )?;
+        let mut strain = None;
+        let mut area_indices = Vec::new();
+        let solid_ref_area = if solid.is_empty() {
+            0.0
+        } else {
+            let s = Arc::new(
+                StrainEnergy::from_reference_positions(
+                    1.0,
+                    p.poisson_ratio,
+                    n,
+                    &solid,
+                    &flatten(reference),
+                )
+                .map_err(elastic_err)?,
+            );
+            let idx = problem.add_term(
+                "strain",
+                Box::new(ElasticFunction::new(s.clone())?),
+                p.young_modulus,
+            )?;
+            strain = Some((idx, s));
+            let ref_flat = flatten(reference);
+            let a = FacetArea::new("solid_area", n, &solid).map_err(elastic_err)?;
+            let a_ref = a.value(&ref_flat).map_err(elastic_err)?;
+            area_indices.push(problem.add_constraint(
+                "solid_area",
+                Box::new(ElasticFunction::new(Arc::new(a))?),
+                a_ref,
+            )?);
+            if p.line_tension != 0.0 {
+                let line = Arc::new(
+                    LineEnergy::new(p.line_tension, n, surface.topology().boundary_edges())
+                        .map_err(elastic_err)?,
+                );
+                problem.add_term("line", Box::new(ElasticFunction::new(line)?), 1.0)?;
+            }
+            a_ref
+        };
+        let fa = FacetArea::new("fluid_area", n, &fluid).map_err(elastic_err)?;
+        let fluid_area = fa.value(&x).map_err(elastic_err)?;
+        area_indices.push(problem.add_constraint(
+            "fluid_area",
+            Box::new(ElasticFunction::new(Arc::new(fa))?),
+            fluid_area,
+        )?);
+        let total_area = solid_ref_area + fluid_area;
+        let volume = EnclosedVolume::new(n, surface.triangles()).map_err(elastic_err)?;
+        let v_target = reduced_volume * total_area.powf(1.5) / (36.0 * PI).sqrt();
+        let volume_index = problem.add_constraint(
+            "volume",
+            Box::new(ElasticFunction::new(Arc::new(volume))?),
+            v_target,
+        )?;
+        problem.add_term("fold guard", Box::new(FoldGuard::new(surface)), 0.0)?;
+        problem.fix(&rigid_body_gauge(&x, 3)?)?;
+        let mut star = vec![0.0; n];
+        mesh::geometry::vertex_star_areas(surface.positions(), surface.topology(), &mut star);
+        let metric: Vec<f64> = star.iter().flat_map(|a| [a / 3.0; 3]).collect();
+        problem.set_metric(metric)?;
+        Ok(Self {
+            problem,
+            surface: surface.clone(),
+            bending,
+            bending_modulus: p.bending_modulus,
+            strain,
+            volume_index,
+            area_indices,
+            total_area,
+        })
+    }
+
+    /// Sets Y (stiffness continuation); no effect on a fluid vesicle.
+    pub fn set_young_modulus(&mut self, young: f64) -> Result<(), MinimizeError> {
+        if let Some((idx, _)) = self.strain {
+            self.problem.set_weight(idx, young)?;
+        }
+        Ok(())
+    }
+
+    /// Sets the target reduced volume (continuation in v̄).
+    pub fn set_reduced_volume(&mut self, reduced_volume: f64) -> Result<(), MinimizeError> {
+        if !(reduced_volume > 0.0 && reduced_volume <= 1.0) {
+            return Err(MinimizeError::InvalidInput {
+                field: "reduced_volume",
+                value: reduced_volume.to_string(),
+                expected: "in (0, 1]",
+            });
+        }
+        let v = reduced_volume * self.total_area.powf(1.5) / (36.0 * PI).sqrt();
+        self.problem.set_target(self.volume_index, v)
+    }
+
+    /// Number of area constraints (1 for a fluid vesicle, 2 with a solid).
+    pub fn area_constraints(&self) -> usize {
+        self.area_indices.len()
+    }
+
+    /// The flat coordinates of the mesh's current positions.
+    pub fn initial_coordinates(&self) -> Vec<f64> {
+        flatten(self.surface.positions())
+    }
+
+    /// Energies and geometry of the state `x`.
+    pub fn report(&self, x: &[f64]) -> Result<VesicleReport, MinimizeError> {
+        let eight_pi_b = 8.0 * PI * self.bending_modulus;
+        let n = self.surface.n_vertices();
+        let mut per_vertex = vec![0.0; n];
+        self.bending
+            .vertex_energies(x, &mut per_vertex)
+            .map_err(elastic_err)?;
+        let classes = self.surface.vertex_classes();
+        let (mut fluid, mut solid) = (0.0, 0.0);
+        for (e, c) in per_vertex.iter().zip(classes) {
+            match c {
+                VertexClass::Fluid => fluid += e,
+                VertexClass::SolidInterior => solid += e,
+                VertexClass::Boundary => {
+                    fluid += 0.5 * e;
+                    solid += 0.5 * e;
+                }
+            }
+        }
+        let strain = match &self.strain {
+            Some((idx, s)) => {
+                self.problem.terms()[*idx].weight * s.value(x).map_err(elastic_err)?
+            }
+            None => 0.0,
+        };
+        let positions: Vec<Vector3<f64>> = x
+            .chunks(3)
+            .map(|p| Vector3::new(p[0], p[1], p[2]))
+            .collect();
+        let topo = self.surface.topology();
+        let area = mesh::geometry::total_area(&positions, topo);
+        let solid_area = mesh::geometry::region_area(&positions, topo, Region::Solid);
+        let mut deficits = vec![0.0; n];
+        mesh::geometry::angle_deficits(&positions, topo, &mut deficits);
+        let solid_gaussian_curvature = deficits
+            .iter()
+            .zip(classes)
+            .filter(|(_, c)| **c == VertexClass::SolidInterior)
+            .map(|(d, _)| d)
+            .sum();
+        Ok(VesicleReport {
+            energy_over_8pi_b: self.problem.energy(x) / eight_pi_b,
+            bending_fluid_over_8pi_b: fluid / eight_pi_b,
+            bending_solid_over_8pi_b: solid / eight_pi_b,
+            strain_over_8pi_b: strain / eight_pi_b,
+            reduced_volume: mesh::geometry::reduced_volume(&positions, topo),
+            solid_area_fraction: solid_area / area,
+            solid_gaussian_curvature,
+        })
+    }
+}
