@@ -2,10 +2,13 @@
 //!
 //! - `scene FILE.toml [--json]`: run a scene (see the README for the schema).
 //! - `reproduce-figures [--out DIR] [--only fig1c,...]`: the paper's figures, their data and REPORT.md.
+//! - `work-precision [--out DIR]`: error against run time of the tension solvers (markdown, CSV, plot).
+//! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
 
 mod error;
 mod figures;
 mod output;
+mod peers;
 mod plot;
 mod report;
 mod scene;
@@ -16,7 +19,9 @@ use error::XtaskError;
 
 const USAGE: &str = "usage:
   cargo xtask scene FILE.toml [--json]
-  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]";
+  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]
+  cargo xtask work-precision [--out DIR]
+  cargo xtask compare-evolver [--out DIR]";
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -33,6 +38,8 @@ fn run(args: &[String]) -> Result<(), XtaskError> {
     match cmd.as_str() {
         "scene" => run_scene(rest),
         "reproduce-figures" => figures::reproduce(&figures::Options::parse(rest)?),
+        "work-precision" => peers::work_precision(&peers::out_dir(rest)?),
+        "compare-evolver" => peers::compare_evolver(&peers::out_dir(rest)?),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

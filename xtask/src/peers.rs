@@ -1,0 +1,147 @@
+//! Work-precision of the tension solvers and the cross-check against Surface Evolver.
+
+use std::{
+    path::{Path, PathBuf},
+    time::Instant,
+};
+
+use tension::work_precision::{work_precision_report, WorkPrecisionConfig};
+
+use crate::{
+    error::XtaskError,
+    output::{prepare_dir, write_atomic},
+    plot::{Chart, Draw, Figure, Series, PALETTE},
+};
+
+/// Parses `[--out DIR]` (default `figures`).
+pub fn out_dir(args: &[String]) -> Result<PathBuf, XtaskError> {
+    match args {
+        [] => Ok(PathBuf::from("figures")),
+        [flag, dir] if flag == "--out" => Ok(PathBuf::from(dir)),
+        _ => Err(XtaskError::Usage(
+            "expected no options or `--out DIR`".into(),
+        )),
+    }
+}
+
+/// `cargo xtask work-precision`: writes `work_precision_tension.{md,csv,png,svg}`.
+pub fn work_precision(out: &Path) -> Result<(), XtaskError> {
+    prepare_dir(out)?;
+    eprintln!("[work-precision] tension solvers over rtol 1e-3 .. 1e-12, twelve cases");
+    let start = Instant::now();
+    let report = work_precision_report(&WorkPrecisionConfig::default())
+        .map_err(|e| XtaskError::Compute(format!("work-precision report: {e}")))?;
+    write_atomic(
+        &out.join("work_precision_tension.md"),
+        report.to_markdown().as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("work_precision_tension.csv"),
+        report.to_csv().as_bytes(),
+    )?;
+    work_precision_plot(&report, out)?;
+    eprintln!(
+        "wrote {}/work_precision_tension.{{md,csv,png,svg}} in {:.1} s",
+        out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Error against wall time and against RHS evaluations, one line per (case, method), for the two cases with a
+/// reference: the φs = 0 closed form and the sharp 70 wt% / 30 µm entry.
+pub fn work_precision_plot(
+    report: &tension::work_precision::WorkPrecisionReport,
+    out: &Path,
+) -> Result<(), XtaskError> {
+    let mut cases: Vec<&str> = Vec::new();
+    for r in &report.rows {
+        if !cases.contains(&r.case.as_str()) {
+            cases.push(&r.case);
+        }
+    }
+    let mut by_time = Chart {
+        title: "Tension ODE: error against run time".into(),
+        x_label: "log10 wall time per solve (s)".into(),
+        y_label: "log10 max relative error of τ".into(),
+        ..Default::default()
+    };
+    let mut by_rhs = Chart {
+        title: "Tension ODE: error against RHS evaluations".into(),
+        x_label: "log10 right-hand-side evaluations".into(),
+        y_label: "log10 max relative error of τ".into(),
+        ..Default::default()
+    };
+    let mut k = 0;
+    for case in cases.iter().take(2) {
+        for method in ["convolution", "rodas4", "dopri5"] {
+            let rows: Vec<_> = report
+                .rows
+                .iter()
+                .filter(|r| r.case == *case && r.method == method)
+                .filter_map(|r| r.error.map(|e| (r, e.max(1e-16))))
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let label = format!("{method}: {case}");
+            let color = PALETTE[k % PALETTE.len()];
+            let draw = if k < 3 { Draw::Line } else { Draw::Dashed };
+            // Markers: single timings are noisy on a loaded machine; lines between them would zigzag.
+            by_time.series.push(Series {
+                label: label.clone(),
+                points: rows
+                    .iter()
+                    .map(|(r, e)| (r.seconds.max(1e-9).log10(), e.log10()))
+                    .collect(),
+                color,
+                draw: Draw::Markers,
+            });
+            by_rhs.series.push(Series {
+                label,
+                points: rows
+                    .iter()
+                    .map(|(r, e)| ((r.rhs_evaluations.max(1) as f64).log10(), e.log10()))
+                    .collect(),
+                color,
+                draw,
+            });
+            k += 1;
+        }
+    }
+    Figure {
+        panels: vec![by_time, by_rhs],
+        note: "Tolerance ladder 1e-3 .. 1e-12; measured on this machine (see work_precision_tension.md for every case)."
+            .into(),
+    }
+    .save(&out.join("work_precision_tension"))
+}
+
+/// `cargo xtask compare-evolver`: writes `evolver_comparison.md`. Needs `evolver-nox-d`.
+pub fn compare_evolver(out: &Path) -> Result<(), XtaskError> {
+    prepare_dir(out)?;
+    let work = out.join("evolver-work");
+    std::fs::create_dir_all(&work).map_err(|e| XtaskError::Io {
+        path: work.display().to_string(),
+        message: format!("cannot create the work folder: {e}"),
+    })?;
+    eprintln!("[compare-evolver] icosphere and perturbed composite vesicle");
+    let start = Instant::now();
+    let table = elastic::evolver::standard_report(&work)
+        .map_err(|e| XtaskError::Compute(format!("Surface Evolver comparison: {e}")))?
+        .ok_or_else(|| {
+            XtaskError::Compute(
+                "Surface Evolver (`evolver-nox-d`) is not installed: `apt-get install -y evolver-nox`, or set \
+                 EVOLVER to its path"
+                    .into(),
+            )
+        })?;
+    let text = format!(
+        "# Energies and gradients: ours against Surface Evolver on identical meshes\n\n{table}\n\nRun time of \
+         the comparison: {:.2} s.\n",
+        start.elapsed().as_secs_f64()
+    );
+    write_atomic(&out.join("evolver_comparison.md"), text.as_bytes())?;
+    eprintln!("wrote {}", out.join("evolver_comparison.md").display());
+    Ok(())
+}
