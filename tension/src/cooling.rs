@@ -257,6 +257,12 @@ impl CoolingProgram {
         self.piece(time_s).eval(time_s)
     }
 
+    /// (T, dT/dt, d²T/dt²) at `time_s` on the piece that contains `piece_time_s` (one-sided
+    /// values at a joint: evaluate a segment's end point with the segment's own piece).
+    pub fn evaluate_on_piece_of(&self, time_s: f64, piece_time_s: f64) -> (f64, f64, f64) {
+        self.piece(piece_time_s).eval(time_s)
+    }
+
     /// T at t = 0 (the zero-tension reference of eq 5).
     pub fn start_temperature_c(&self) -> f64 {
         self.temperature_c(0.0)

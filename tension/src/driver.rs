@@ -6,15 +6,22 @@ use crate::problem::{RhsEval, TensionProblem};
 use crate::solution::{HistoryRow, LysisEvent, SolverOptions, StepRecord, TensionSolution};
 
 /// Counts right-hand-side (membrane model) evaluations.
+///
+/// It also knows which side of the liquidus the current segment lies on: in a segment above the
+/// liquidus φs ≡ 0, so stages that land exactly on the liquidus at the segment's end (c = 1)
+/// use the fluid value, not the two-phase value the phase model returns at T_liq.
 pub(crate) struct Evaluator<'a> {
     pub problem: &'a TensionProblem,
     pub count: usize,
+    pub fluid_segment: bool,
+    pub segment_mid_s: f64,
 }
 
 impl Evaluator<'_> {
     pub fn rhs(&mut self, t: f64, y: [f64; 2]) -> Result<RhsEval, TensionError> {
         self.count += 1;
-        self.problem.rhs(t, y)
+        self.problem
+            .rhs(t, y, self.fluid_segment, self.segment_mid_s)
     }
     pub fn ln_e(&mut self, t: f64) -> Result<f64, TensionError> {
         self.count += 1;
@@ -127,7 +134,12 @@ pub(crate) fn drive(
         rtol: opts.rtol,
         atol: opts.absolute_tolerance(),
     };
-    let mut ev = Evaluator { problem, count: 0 };
+    let mut ev = Evaluator {
+        problem,
+        count: 0,
+        fluid_segment: false,
+        segment_mid_s: 0.0,
+    };
     let end = problem.end_time_s();
     let outputs = output_times(problem, opts.output_points);
     let segs = problem.segment_times_s().to_vec();
@@ -151,18 +163,11 @@ pub(crate) fn drive(
         if seg_end <= t {
             continue;
         }
-        // f on this segment's side of its start: dφs/dT jumps at the liquidus and the phase model
-        // returns the two-phase value there, right for cooling; when heating out of the two-phase
-        // region evaluate just inside the segment instead
-        let mut f0 = if problem.cooling().rate_c_per_s(t) > 0.0
-            && (problem.cooling().temperature_c(t) - problem.membrane().liquidus_temperature_c())
-                .abs()
-                < 1e-9
-        {
-            ev.rhs(t + 1e-9 * (seg_end - t), y)?
-        } else {
-            ev.rhs(t, y)?
-        };
+        // the segment lies entirely on one side of the liquidus (its crossings are breakpoints)
+        let mid_c = problem.cooling().temperature_c(0.5 * (seg_start + seg_end));
+        ev.fluid_segment = mid_c > problem.membrane().liquidus_temperature_c();
+        ev.segment_mid_s = 0.5 * (seg_start + seg_end);
+        let mut f0 = ev.rhs(t, y)?;
         while t < seg_end {
             let stop = seg_end.min(outputs.get(next_out).copied().unwrap_or(end));
             let mut h_try = h.min(seg_end - seg_start);
@@ -204,14 +209,9 @@ pub(crate) fn drive(
             let t1 = if hits_stop { stop } else { t + h_try };
             let mut y1 = att.y;
             // f at the step end, from this segment's side of a breakpoint
-            let at_seg_end = t1 >= seg_end;
-            let f1 = if at_seg_end {
-                let nudge = 1e-9 * (t1 - t);
-                ev.rhs(t1 - nudge, y1)?
-            } else if let Some(f) = att.f_end {
-                f
-            } else {
-                ev.rhs(t1, y1)?
+            let f1 = match att.f_end {
+                Some(f) => f,
+                None => ev.rhs(t1, y1)?,
             };
             let mut rec = StepRecord {
                 t0: t,

@@ -336,11 +336,24 @@ impl TensionProblem {
         }
     }
 
-    /// f(t, y) and its Jacobian.
-    pub(crate) fn rhs(&self, t: f64, y: [f64; 2]) -> Result<RhsEval, TensionError> {
-        let (temp, rate, _) = self.cooling.evaluate(t);
-        let kappa = effective_expansivity(&*self.membrane, &self.props, temp)?;
-        let phi = if self.model.permeability == PermeabilityModel::Fluid {
+    /// f(t, y) and its Jacobian; `fluid` marks a segment above the liquidus (φs ≡ 0 there, also
+    /// at its end point on the liquidus).
+    /// `piece_time_s` is a time inside the current segment: T(t) and dT/dt come from that
+    /// segment's piece of the cooling program, also at its end point (a ramp → hold joint).
+    pub(crate) fn rhs(
+        &self,
+        t: f64,
+        y: [f64; 2],
+        fluid: bool,
+        piece_time_s: f64,
+    ) -> Result<RhsEval, TensionError> {
+        let (temp, rate, _) = self.cooling.evaluate_on_piece_of(t, piece_time_s);
+        let kappa = if fluid {
+            self.props.thermal_expansivity_fluid_per_c
+        } else {
+            effective_expansivity(&*self.membrane, &self.props, temp)?
+        };
+        let phi = if fluid || self.model.permeability == PermeabilityModel::Fluid {
             0.0
         } else {
             self.membrane.solid_area_fraction(temp)?
