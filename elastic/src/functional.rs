@@ -63,6 +63,18 @@ pub(crate) fn finite(term: &str, value: f64) -> Result<f64> {
     }
 }
 
+/// Turn a non-finite element Hessian into an error (degenerate facet, zero-length edge).
+#[inline]
+pub(crate) fn finite_block(term: &str, local: &[f64]) -> Result<()> {
+    match local.iter().find(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(&value) => Err(ElasticError::NonFinite {
+            term: format!("{term} (Hessian)"),
+            value,
+        }),
+    }
+}
+
 /// Check that facets only name existing vertices and have three distinct corners.
 pub(crate) fn check_facets(facets: &[[u32; 3]], n_vertices: usize) -> Result<()> {
     for (i, f) in facets.iter().enumerate() {

@@ -142,3 +142,26 @@ fn parallel_and_sequential_bending_are_bitwise_identical() {
     assert_eq!(e1.to_bits(), e2.to_bits());
     assert!(g1.iter().zip(&g2).all(|(a, b)| a.to_bits() == b.to_bits()));
 }
+
+#[test]
+fn degenerate_facet_is_an_error_not_a_nan() {
+    // collapse one facet of a sphere onto a point: area gradient, bending and Hessians are undefined
+    let s = mesh::icosphere(1).unwrap();
+    let mut x = flat(&s);
+    let [a, b, c] = s.triangles()[0].map(|v| 3 * v as usize);
+    for k in 0..3 {
+        x[b + k] = x[a + k];
+        x[c + k] = x[a + k];
+    }
+    let m = Model::new(&s, s.positions(), &Parameters::default()).unwrap();
+    let mut g = vec![0.0; x.len()];
+    let err = m.bending.value_gradient(&x, &mut g).unwrap_err();
+    assert!(err.to_string().contains("non-finite"), "{err}");
+    let pattern = elastic::HessianPattern::new(s.n_vertices(), &[&m.fluid_area]).unwrap();
+    let mut values = pattern.zeros();
+    let err = m
+        .fluid_area
+        .add_hessian(&x, &mut pattern.sink(0, 1.0, &mut values).unwrap())
+        .unwrap_err();
+    assert!(err.to_string().contains("fluid_area"), "{err}");
+}

@@ -2,7 +2,7 @@
 //! `A_solid`, `A_fluid`, `V` (SI "Energy minimization": they enter as constraints).
 
 use crate::error::Result;
-use crate::functional::{check_facets, check_len, finite, Functional};
+use crate::functional::{check_facets, check_len, finite, finite_block, Functional};
 use crate::kernels::{facet, facet_hessians};
 use crate::pattern::{HessianSink, Stencils};
 
@@ -59,6 +59,10 @@ impl Functional for FacetArea {
         let mut total = 0.0;
         for &f in &self.facets {
             let (a, g) = facet::area_gradient(&facet::gather(x, f));
+            if a.is_nan() || a <= 0.0 {
+                // a zero-area facet has no normal: the gradient is undefined
+                return finite(&self.name, f64::NAN);
+            }
             total += a;
             facet::scatter(grad, f, &g, scale);
         }
@@ -73,6 +77,7 @@ impl Functional for FacetArea {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
             let h = facet_hessians::area(&facet::gather(x, f));
+            finite_block(&self.name, h.as_slice())?;
             sink.add(e, h.as_slice());
         }
         Ok(())
@@ -142,6 +147,7 @@ impl Functional for EnclosedVolume {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
             let h = facet_hessians::volume(&facet::gather(x, f));
+            finite_block("volume", h.as_slice())?;
             sink.add(e, h.as_slice());
         }
         Ok(())

@@ -15,7 +15,7 @@
 //! `vertex_energy`).
 
 use crate::error::{ElasticError, Result};
-use crate::functional::{check_facets, check_len, finite, Functional};
+use crate::functional::{check_facets, check_len, finite, finite_block, Functional};
 use crate::kernels::star::{
     facet_adjoint_gradient, vertex_energy_gradient, vertex_energy_hessian, StarKind,
 };
@@ -419,6 +419,7 @@ impl Functional for BendingEnergy {
                     local[c * d + r] = b * acc;
                 }
             }
+            finite_block(self.name(), local)?;
             sink.add(v, local);
         }
         // second-order part: Hessian of the facet adjoints
@@ -428,6 +429,7 @@ impl Functional for BendingEnergy {
             let mu = s.vs[i].mu + s.vs[j].mu + s.vs[k].mu;
             let alpha = s.vs[i].alpha + s.vs[j].alpha + s.vs[k].alpha;
             let h = facet_hessians::star_adjoint(&facet::gather(x, f), &lambda, &mu, alpha) * b;
+            finite_block(self.name(), h.as_slice())?;
             sink.add(self.n_vertices + fi, h.as_slice());
         }
         Ok(())

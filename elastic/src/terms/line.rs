@@ -1,7 +1,7 @@
 //! Line energy `E = σ P` on the polygonal solid–fluid boundary (eq M4).
 
 use crate::error::{ElasticError, Result};
-use crate::functional::{check_len, finite, Functional};
+use crate::functional::{check_len, finite, finite_block, Functional};
 use crate::kernels::edge;
 use crate::pattern::{HessianSink, Stencils};
 use nalgebra::Vector3;
@@ -81,6 +81,10 @@ impl Functional for LineEnergy {
         let mut total = 0.0;
         for &[a, b] in &self.edges {
             let (l, g, _) = edge::length(&p(x, a), &p(x, b));
+            if l.is_nan() || l <= 0.0 {
+                // a zero-length edge has no direction: the gradient is undefined
+                return finite("line", f64::NAN);
+            }
             total += l;
             for k in 0..3 {
                 grad[3 * a as usize + k] += s * g[k];
@@ -108,6 +112,7 @@ impl Functional for LineEnergy {
                     h[c * 6 + r + 3] = -v;
                 }
             }
+            finite_block("line", &h)?;
             sink.add(i, &h);
         }
         Ok(())

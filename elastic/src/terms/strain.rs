@@ -1,7 +1,7 @@
 //! Solid strain energy summed over the solid facets (eq S6A, Surface Evolver `linear_elastic`).
 
 use crate::error::{ElasticError, Result};
-use crate::functional::{check_facets, check_len, finite, Functional};
+use crate::functional::{check_facets, check_len, finite, finite_block, Functional};
 use crate::kernels::facet;
 use crate::kernels::strain::{
     energy, energy_gradient, energy_hessian, StrainModuli, StrainReference,
@@ -139,6 +139,7 @@ impl Functional for StrainEnergy {
         check_len("positions", x, self.n_vertices)?;
         for (e, (&f, r)) in self.facets.iter().zip(&self.reference).enumerate() {
             let h = energy_hessian(&facet::gather(x, f), r, &self.moduli);
+            finite_block("strain", h.as_slice())?;
             sink.add(e, h.as_slice());
         }
         Ok(())
