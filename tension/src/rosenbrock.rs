@@ -81,8 +81,10 @@ impl Stepper for Rodas4 {
         h: f64,
         tol: &Tolerance,
     ) -> Result<Attempt, TensionError> {
-        // ∂f/∂t at fixed y, one-sided into the step: (−3 f(t) + 4 f(t+δ) − f(t+2δ)) / (2δ)
-        let dl = 1e-5 * h;
+        // ∂f/∂t at fixed y, one-sided into the step: (−3 f(t) + 4 f(t+δ) − f(t+2δ)) / (2δ);
+        // δ = 1e-3 h: truncation O(δ²) is far below the method error, and a smaller δ lets
+        // rounding in φs'(T) through (measured: rejection storms at rtol 1e-12 with δ = 1e-5 h)
+        let dl = 1e-3 * h;
         let fa = ev.rhs(t + dl, y)?.f;
         let fb = ev.rhs(t + 2.0 * dl, y)?.f;
         let ft = [
