@@ -9,7 +9,12 @@ use elastic::{BendingEnergy, Functional, Model, Parameters, StarKind};
 use proptest::prelude::*;
 
 fn model(y: f64, sigma: f64, kind: StarKind) -> (Model, Vec<f64>) {
-    let (s, reference) = capped_sphere(1, 0.5);
+    model_on(y, sigma, kind, 0.5)
+}
+
+/// Capped icosphere(1) whose solid is every facet with centroid above `z0`.
+fn model_on(y: f64, sigma: f64, kind: StarKind, z0: f64) -> (Model, Vec<f64>) {
+    let (s, reference) = capped_sphere(1, z0);
     let p = Parameters {
         young_modulus: y,
         line_tension: sigma,
@@ -49,9 +54,11 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
-    fn gradients_and_hessians_match_finite_differences(seed in any::<u64>(), amp in 0.0f64..0.08, cot in any::<bool>()) {
+    fn gradients_and_hessians_match_finite_differences(seed in any::<u64>(), amp in 0.0f64..0.08, cot in any::<bool>(), z0 in 0.2f64..0.8) {
+        // random meshes: the solid region (and with it the strain facets, boundary edges and
+        // reference shapes) varies with z0; random perturbations of every vertex
         let kind = if cot { StarKind::Cotangent } else { StarKind::StarPerp };
-        let (m, x) = model(1e3, 0.7, kind);
+        let (m, x) = model_on(1e3, 0.7, kind, z0);
         let x = perturbed(&x, amp, seed);
         check_all(&m, &x, seed);
     }
