@@ -148,6 +148,15 @@ fn parallel_and_sequential_bending_are_bitwise_identical() {
     let e2 = seq.value_gradient(&x, &mut g2).unwrap();
     assert_eq!(e1.to_bits(), e2.to_bits());
     assert!(g1.iter().zip(&g2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    // Hessians: element blocks computed on the pool, scattered in the same order
+    let pattern = elastic::HessianPattern::new(s.n_vertices(), &[&par]).unwrap();
+    let (mut h1, mut h2) = (pattern.zeros(), pattern.zeros());
+    par.add_hessian(&x, &mut pattern.sink(0, 1.0, &mut h1).unwrap())
+        .unwrap();
+    seq.add_hessian(&x, &mut pattern.sink(0, 1.0, &mut h2).unwrap())
+        .unwrap();
+    assert!(h1.iter().zip(&h2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(h1.iter().any(|v| *v != 0.0));
 }
 
 #[test]

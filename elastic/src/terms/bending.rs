@@ -29,6 +29,12 @@ use std::sync::Mutex;
 /// [`BendingEnergy::with_parallel`]).
 pub const PARALLEL_MIN_FACETS: usize = 4096;
 
+/// Largest closed star (vertex count) whose Hessian is computed on the pool (stack scratch).
+const MAX_PARALLEL_STAR: usize = 16;
+
+/// Elements per block of the parallel Hessian: computed on the pool, then scattered in order.
+const HESSIAN_BLOCK: usize = 1024;
+
 /// One facet incident on a vertex: which facet, the vertex's position in it, and the star-local
 /// indices of the facet's three vertices.
 #[derive(Debug, Clone, Copy)]
@@ -66,6 +72,7 @@ struct Scratch {
     jac: Vec<f64>,
     tmp: Vec<f64>,
     local: Vec<f64>,
+    hbuf: Vec<f64>,
 }
 
 /// Bending energy over all vertex stars of a mesh, star_perp or cotangent discretisation.
@@ -164,6 +171,7 @@ impl BendingEnergy {
             jac: vec![0.0; 7 * d],
             tmp: vec![0.0; 7 * d],
             local: vec![0.0; d * d],
+            hbuf: Vec::new(),
         };
         Ok(Self {
             kind,
@@ -180,9 +188,11 @@ impl BendingEnergy {
         })
     }
 
-    /// Run the facet and vertex sweeps of value and gradient on rayon's thread pool (`true`) or
-    /// on the calling thread (`false`). The default is parallel from [`PARALLEL_MIN_FACETS`]
-    /// facets on; results are bitwise identical either way (every sum is sequential per vertex).
+    /// Run the facet and vertex sweeps of value and gradient, and the element computations of the
+    /// Hessian, on rayon's thread pool (`true`) or on the calling thread (`false`). The default is
+    /// parallel from [`PARALLEL_MIN_FACETS`] facets on; results are bitwise identical either way
+    /// (every sum is sequential per vertex, Hessian blocks are scattered in element order). The
+    /// parallel Hessian keeps a block buffer, sized on its first call.
     pub fn with_parallel(mut self, parallel: bool) -> Self {
         self.parallel = parallel;
         self
@@ -377,61 +387,126 @@ impl Functional for BendingEnergy {
         let mut guard = self.lock();
         let s = &mut *guard;
         finite(self.name(), self.accumulate(x, s))?;
-        let b = self.modulus;
+        let vs = &s.vs;
+        let parallel = self.parallel && self.max_star <= MAX_PARALLEL_STAR;
         // J_vᵀ ∇²e J_v per star (J_v: 7 × 3m Jacobian of the star sums (F, N, A))
-        for v in 0..self.n_vertices {
-            let m = self.star_ptr[v + 1] - self.star_ptr[v];
-            let d = 3 * m;
-            let jac = &mut s.jac[..7 * d];
-            jac.iter_mut().for_each(|j| *j = 0.0);
-            for inc in &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]] {
-                let f = self.facets[inc.facet as usize];
-                let jf =
-                    facet_hessians::star_terms_jacobian(&facet::gather(x, f), inc.role as usize);
-                for (a, &l) in inc.local.iter().enumerate() {
-                    for k in 0..3 {
-                        let col = 3 * l as usize + k;
-                        for r in 0..7 {
-                            jac[r * d + col] += jf[(r, 3 * a + k)];
-                        }
-                    }
+        if parallel {
+            // blocks of stars computed on the pool into a buffer, then scattered in order
+            let stride = 9 * self.max_star * self.max_star;
+            s.hbuf.resize(HESSIAN_BLOCK * stride.max(81), 0.0);
+            for start in (0..self.n_vertices).step_by(HESSIAN_BLOCK) {
+                let end = (start + HESSIAN_BLOCK).min(self.n_vertices);
+                let buf = &mut s.hbuf[..(end - start) * stride];
+                buf.par_chunks_mut(stride)
+                    .enumerate()
+                    .for_each(|(k, local)| {
+                        let mut jac = [0.0; 21 * MAX_PARALLEL_STAR];
+                        let mut tmp = [0.0; 21 * MAX_PARALLEL_STAR];
+                        self.star_hessian(x, vs, start + k, &mut jac, &mut tmp, local);
+                    });
+                for (k, local) in buf.chunks(stride).enumerate() {
+                    let v = start + k;
+                    let d = 3 * (self.star_ptr[v + 1] - self.star_ptr[v]);
+                    finite_block(self.name(), &local[..d * d])?;
+                    sink.add(v, &local[..d * d]);
                 }
             }
-            let g = vertex_energy_hessian(self.kind, &s.vs[v].f, &s.vs[v].n, s.vs[v].a);
-            // tmp = G J (7 × d)
-            let tmp = &mut s.tmp[..7 * d];
-            for r in 0..7 {
-                for c in 0..d {
-                    let mut acc = 0.0;
-                    for q in 0..7 {
-                        acc += g[(r, q)] * jac[q * d + c];
-                    }
-                    tmp[r * d + c] = acc;
-                }
+        } else {
+            for v in 0..self.n_vertices {
+                let d = 3 * (self.star_ptr[v + 1] - self.star_ptr[v]);
+                self.star_hessian(x, vs, v, &mut s.jac, &mut s.tmp, &mut s.local);
+                finite_block(self.name(), &s.local[..d * d])?;
+                sink.add(v, &s.local[..d * d]);
             }
-            let local = &mut s.local[..d * d];
-            for c in 0..d {
-                for r in 0..=c {
-                    let mut acc = 0.0;
-                    for q in 0..7 {
-                        acc += jac[q * d + r] * tmp[q * d + c];
-                    }
-                    local[c * d + r] = b * acc;
-                }
-            }
-            finite_block(self.name(), local)?;
-            sink.add(v, local);
         }
         // second-order part: Hessian of the facet adjoints
-        for (fi, &f) in self.facets.iter().enumerate() {
-            let [i, j, k] = f.map(|v| v as usize);
-            let lambda = [s.vs[i].lambda, s.vs[j].lambda, s.vs[k].lambda];
-            let mu = s.vs[i].mu + s.vs[j].mu + s.vs[k].mu;
-            let alpha = s.vs[i].alpha + s.vs[j].alpha + s.vs[k].alpha;
-            let h = facet_hessians::star_adjoint(&facet::gather(x, f), &lambda, &mu, alpha) * b;
-            finite_block(self.name(), h.as_slice())?;
-            sink.add(self.n_vertices + fi, h.as_slice());
+        let nv = self.n_vertices;
+        if parallel {
+            for start in (0..self.facets.len()).step_by(HESSIAN_BLOCK) {
+                let end = (start + HESSIAN_BLOCK).min(self.facets.len());
+                let buf = &mut s.hbuf[..(end - start) * 81];
+                buf.par_chunks_mut(81).enumerate().for_each(|(k, out)| {
+                    out.copy_from_slice(self.adjoint_hessian(x, vs, start + k).as_slice());
+                });
+                for (k, h) in buf.chunks(81).enumerate() {
+                    finite_block(self.name(), h)?;
+                    sink.add(nv + start + k, h);
+                }
+            }
+        } else {
+            for fi in 0..self.facets.len() {
+                let h = self.adjoint_hessian(x, vs, fi);
+                finite_block(self.name(), h.as_slice())?;
+                sink.add(nv + fi, h.as_slice());
+            }
         }
         Ok(())
+    }
+}
+
+impl BendingEnergy {
+    /// `B J_vᵀ ∇²e J_v` of the star of `v` into `local` (column-major, upper triangle), with
+    /// scratch `jac`, `tmp` of at least `7 · 3m` entries.
+    fn star_hessian(
+        &self,
+        x: &[f64],
+        vs: &[VertexState],
+        v: usize,
+        jac: &mut [f64],
+        tmp: &mut [f64],
+        local: &mut [f64],
+    ) {
+        let m = self.star_ptr[v + 1] - self.star_ptr[v];
+        let d = 3 * m;
+        let jac = &mut jac[..7 * d];
+        jac.iter_mut().for_each(|j| *j = 0.0);
+        for inc in &self.inc[self.inc_ptr[v]..self.inc_ptr[v + 1]] {
+            let f = self.facets[inc.facet as usize];
+            let jf = facet_hessians::star_terms_jacobian(&facet::gather(x, f), inc.role as usize);
+            for (a, &l) in inc.local.iter().enumerate() {
+                for k in 0..3 {
+                    let col = 3 * l as usize + k;
+                    for r in 0..7 {
+                        jac[r * d + col] += jf[(r, 3 * a + k)];
+                    }
+                }
+            }
+        }
+        let g = vertex_energy_hessian(self.kind, &vs[v].f, &vs[v].n, vs[v].a);
+        // tmp = G J (7 × d)
+        let tmp = &mut tmp[..7 * d];
+        for r in 0..7 {
+            for c in 0..d {
+                let mut acc = 0.0;
+                for q in 0..7 {
+                    acc += g[(r, q)] * jac[q * d + c];
+                }
+                tmp[r * d + c] = acc;
+            }
+        }
+        let b = self.modulus;
+        let local = &mut local[..d * d];
+        for c in 0..d {
+            for r in 0..=c {
+                let mut acc = 0.0;
+                for q in 0..7 {
+                    acc += jac[q * d + r] * tmp[q * d + c];
+                }
+                local[c * d + r] = b * acc;
+            }
+        }
+    }
+
+    /// `B ∇²φ_f` of facet `fi`.
+    fn adjoint_hessian(&self, x: &[f64], vs: &[VertexState], fi: usize) -> facet_hessians::M9 {
+        let f = self.facets[fi];
+        let [i, j, k] = f.map(|v| &vs[v as usize]);
+        let lambda = [i.lambda, j.lambda, k.lambda];
+        facet_hessians::star_adjoint(
+            &facet::gather(x, f),
+            &lambda,
+            &(i.mu + j.mu + k.mu),
+            i.alpha + j.alpha + k.alpha,
+        ) * self.modulus
     }
 }
