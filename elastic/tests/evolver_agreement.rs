@@ -12,12 +12,27 @@ fn work_dir(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("elastic-evolver-{}-{name}", std::process::id()))
 }
 
+/// Removes the datafiles when a test ends, passed or failed.
+struct Cleanup(Vec<std::path::PathBuf>);
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        for d in &self.0 {
+            let _ = std::fs::remove_dir_all(d);
+        }
+    }
+}
+
 #[test]
 fn evolver_agrees_on_sphere_and_perturbed_composite() {
     let Some(exe) = evolver_executable() else {
         println!("SKIPPED: evolver-nox-d not found on PATH (set EVOLVER=/path/to/evolver to run this check)");
         return;
     };
+    let _cleanup = Cleanup(vec![
+        work_dir("sphere"),
+        work_dir("composite"),
+        work_dir("capped"),
+    ]);
     let p = Parameters::default();
     // sphere: all fluid
     let s = mesh::icosphere(3).unwrap();
@@ -81,6 +96,7 @@ fn evolver_agrees_on_sphere_and_perturbed_composite() {
 #[test]
 fn standard_report_for_xtask() {
     let dir = work_dir("report");
+    let _cleanup = Cleanup(vec![dir.clone()]);
     match elastic::evolver::standard_report(&dir).unwrap() {
         None => println!("SKIPPED: evolver-nox-d not found on PATH"),
         Some(table) => {
