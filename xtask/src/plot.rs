@@ -68,6 +68,65 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Put the legend in the lower right corner instead of the upper right.
     pub legend_lower_right: bool,
+    /// A field drawn as cells coloured by level, under the series.
+    pub heatmap: Option<Heatmap>,
+}
+
+/// A scalar field on a rectangular grid, drawn as cells coloured by discrete levels (filled contour bands).
+#[derive(Debug, Clone, Default)]
+pub struct Heatmap {
+    /// Cell centres along x (increasing).
+    pub x: Vec<f64>,
+    /// Cell centres along y (increasing).
+    pub y: Vec<f64>,
+    /// `values[i][j]` at (x[i], y[j]); `None` cells are left blank.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// Level boundaries (increasing); band k is [levels[k-1], levels[k]).
+    pub levels: Vec<f64>,
+    /// Unit for the legend labels.
+    pub unit: String,
+}
+
+impl Heatmap {
+    fn band(&self, v: f64) -> usize {
+        self.levels.partition_point(|&l| l <= v)
+    }
+
+    fn color(&self, band: usize) -> RGBColor {
+        // Red (low) to yellow to green (high), as the paper's Figure 2 tension contours.
+        let n = self.levels.len().max(1) as f64;
+        let t = band as f64 / n;
+        let lerp = |a: f64, b: f64, t: f64| (a + (b - a) * t).round() as u8;
+        if t < 0.5 {
+            let u = t / 0.5;
+            RGBColor(
+                lerp(215.0, 250.0, u),
+                lerp(48.0, 220.0, u),
+                lerp(39.0, 80.0, u),
+            )
+        } else {
+            let u = (t - 0.5) / 0.5;
+            RGBColor(
+                lerp(250.0, 26.0, u),
+                lerp(220.0, 150.0, u),
+                lerp(80.0, 65.0, u),
+            )
+        }
+    }
+
+    fn edges(c: &[f64]) -> Vec<f64> {
+        let n = c.len();
+        let mut e = Vec::with_capacity(n + 1);
+        if n == 1 {
+            return vec![c[0] - 0.5, c[0] + 0.5];
+        }
+        e.push(c[0] - 0.5 * (c[1] - c[0]));
+        for w in c.windows(2) {
+            e.push(0.5 * (w[0] + w[1]));
+        }
+        e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+        e
+    }
 }
 
 /// A figure of one or more panels side by side, with an optional note under them.
@@ -172,17 +231,25 @@ impl Chart {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         let all = || self.series.iter().flat_map(|s| s.points.iter());
-        let (x0, x1) = bounds(all().map(|p| p.0)).unwrap_or((0.0, 1.0));
-        let (y0, y1) = self
-            .y_range
-            .or_else(|| {
-                bounds(
-                    all()
-                        .map(|p| p.1)
-                        .chain(self.bands.iter().flat_map(|b| [b.0, b.1])),
-                )
-            })
-            .unwrap_or((0.0, 1.0));
+        let heat_edges = self
+            .heatmap
+            .as_ref()
+            .filter(|h| !h.x.is_empty() && !h.y.is_empty())
+            .map(|h| (Heatmap::edges(&h.x), Heatmap::edges(&h.y)));
+        let (x0, x1) = match &heat_edges {
+            Some((ex, _)) => (ex[0], ex[ex.len() - 1]),
+            None => bounds(all().map(|p| p.0)).unwrap_or((0.0, 1.0)),
+        };
+        let (y0, y1) = match (&heat_edges, self.y_range) {
+            (_, Some(r)) => r,
+            (Some((_, ey)), None) => (ey[0], ey[ey.len() - 1]),
+            (None, None) => bounds(
+                all()
+                    .map(|p| p.1)
+                    .chain(self.bands.iter().flat_map(|b| [b.0, b.1])),
+            )
+            .unwrap_or((0.0, 1.0)),
+        };
         let x_range = if self.x_reversed { x1..x0 } else { x0..x1 };
         let mut chart = ChartBuilder::on(area)
             .caption(&self.title, ("sans-serif", 20))
@@ -200,6 +267,37 @@ impl Chart {
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(e)?;
+        if let (Some(h), Some((ex, ey))) = (&self.heatmap, &heat_edges) {
+            let mut cells = Vec::new();
+            for (i, col) in h.values.iter().enumerate() {
+                for (j, v) in col.iter().enumerate() {
+                    if let Some(v) = v.filter(|v| v.is_finite()) {
+                        let c = h.color(h.band(v));
+                        cells.push(Rectangle::new(
+                            [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                            c.filled(),
+                        ));
+                    }
+                }
+            }
+            chart.draw_series(cells).map_err(e)?;
+            // One legend entry per band, highest first.
+            for k in (0..=h.levels.len()).rev() {
+                let label = match k {
+                    0 => format!("< {} {}", h.levels[0], h.unit),
+                    k if k == h.levels.len() => format!(">= {} {}", h.levels[k - 1], h.unit),
+                    k => format!("{}-{} {}", h.levels[k - 1], h.levels[k], h.unit),
+                };
+                let c = h.color(k);
+                chart
+                    .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                    .map_err(e)?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 6), (x + 18, y + 6)], c.filled())
+                    });
+            }
+        }
         for (b0, b1, label) in &self.bands {
             let fill = RGBColor(200, 200, 200).mix(0.45);
             chart

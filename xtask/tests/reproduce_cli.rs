@@ -22,7 +22,21 @@ fn reproduce_figures_writes_data_and_report() {
     let csv = std::fs::read_to_string(dir.join("fig1c_phase.csv")).unwrap();
     assert!(csv.starts_with("dppc_wt_percent,temperature_c,solid_area_fraction,equilibrium_area\n"));
     assert_eq!(csv.lines().count(), 1 + 3 * 361);
-    for stem in ["fig1b_liquidus", "fig1c_phase"] {
+    let fig5 = std::fs::read_to_string(dir.join("fig5_tension.csv")).unwrap();
+    assert!(fig5.starts_with(
+        "diameter_um,dppc_wt_percent,time_s,temperature_c,solid_area_fraction,tension_mn_per_m\n"
+    ));
+    assert!(std::fs::read_to_string(dir.join("fig2_tension_grid.csv"))
+        .unwrap()
+        .starts_with(
+            "dppc_wt_percent,diameter_um,solid_area_fraction,temperature_c,tension_mn_per_m\n"
+        ));
+    for stem in [
+        "fig1b_liquidus",
+        "fig1c_phase",
+        "fig5_tension",
+        "fig2_tension_contours",
+    ] {
         let png = std::fs::read(dir.join(format!("{stem}.png"))).unwrap();
         assert!(png.starts_with(b"\x89PNG"), "{stem}.png is a PNG");
         let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
@@ -33,6 +47,12 @@ fn reproduce_figures_writes_data_and_report() {
     }
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     assert!(report.contains("x_A at 34 °C"));
+    assert!(report.contains("k'' (1/s), D = 30 µm"));
+    // Every Figure 5 statement holds on the computed curves.
+    assert!(
+        report.contains("Figure 5 statements") && !report.contains("| **no** |"),
+        "{report}"
+    );
     // No temporary files are left behind.
     for e in std::fs::read_dir(&dir).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
