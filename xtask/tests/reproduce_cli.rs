@@ -41,7 +41,7 @@ fn reproduce_figures_writes_data_and_report() {
         assert!(png.starts_with(b"\x89PNG"), "{stem}.png is a PNG");
         let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
         assert!(
-            svg.contains("<svg") && svg.contains("temperature"),
+            svg.contains("<svg") && svg.contains("<text") && svg.contains("Figure"),
             "{stem}.svg has labels"
         );
     }
