@@ -35,7 +35,6 @@ pub mod properties;
 mod quadrature;
 pub mod relaxation;
 mod rosenbrock;
-pub mod scene;
 pub mod solution;
 pub mod summary;
 pub mod thermal_only;
