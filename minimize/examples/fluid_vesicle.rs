@@ -1,9 +1,9 @@
 //! Relaxes a fluid vesicle (no solid) on an icosphere to a reduced volume, printing
 //! one line per iteration.
 //!
-//! `cargo run --release -p minimize --example fluid_vesicle -- [subdivisions] [reduced_volume]`
+//! `cargo run --release -p minimize --example fluid_vesicle -- [subdivisions] [reduced_volume] [normal|full]`
 
-use minimize::{Minimizer, Settings, VesicleProblem};
+use minimize::{Minimizer, Settings, StepMode, VesicleProblem};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -26,7 +26,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let params = elastic::Parameters::default();
     let reference = surface.positions().to_vec();
-    let vesicle = VesicleProblem::new(&surface, &reference, &params, reduced_volume)?;
+    let mode = if args.get(3).is_some_and(|m| m == "full") {
+        StepMode::FullCoordinates
+    } else {
+        StepMode::NormalFluid
+    };
+    let vesicle =
+        VesicleProblem::with_step_mode(&surface, &reference, &params, reduced_volume, mode)?;
     let x0 = vesicle.initial_coordinates();
     println!(
         "facets {} start {:?}",

@@ -23,7 +23,24 @@ impl SymPinv {
                 negative: 0,
             };
         }
-        let sym = (&a + a.transpose()) * 0.5;
+        // Jacobi scaling, so that constraints of very different size (areas, volume,
+        // gauge rows) are cut on the same relative footing.
+        let d: Vec<f64> = (0..m)
+            .map(|i| {
+                let v = a[(i, i)].abs().sqrt();
+                if v > 0.0 && v.is_finite() {
+                    1.0 / v
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut sym = (&a + a.transpose()) * 0.5;
+        for i in 0..m {
+            for j in 0..m {
+                sym[(i, j)] *= d[i] * d[j];
+            }
+        }
         let eig = sym.symmetric_eigen();
         let max = eig.eigenvalues.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let mut inv = DMatrix::zeros(m, m);
@@ -37,6 +54,11 @@ impl SymPinv {
             }
             let v = eig.eigenvectors.column(k);
             inv += (v * v.transpose()) / lam;
+        }
+        for i in 0..m {
+            for j in 0..m {
+                inv[(i, j)] *= d[i] * d[j];
+            }
         }
         Self { inv, negative }
     }

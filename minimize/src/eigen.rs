@@ -35,6 +35,7 @@ impl Minimizer {
                 expected: "equal to the number of constraints",
             });
         }
+        self.assembly.update_frames(problem, x);
         let mut cons = std::mem::take(&mut self.cons);
         self.assembly.constraint_gradients(problem, x, &mut cons);
         self.cons = cons;

@@ -42,3 +42,28 @@ pub trait SmoothFunction: Send + Sync {
         Ok(())
     }
 }
+
+/// A linear function aᵀx (dense gradient, zero Hessian), e.g. a gauge constraint.
+///
+/// ```
+/// use minimize::{LinearFunction, SmoothFunction};
+/// assert_eq!(LinearFunction(vec![1.0, 2.0]).value(&[3.0, 4.0]), 11.0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct LinearFunction(pub Vec<f64>);
+
+impl SmoothFunction for LinearFunction {
+    fn dim(&self) -> usize {
+        self.0.len()
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        Vec::new()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.0.iter().zip(x).map(|(a, b)| a * b).sum()
+    }
+    fn gradient(&self, _x: &[f64], g: &mut [f64]) {
+        g.copy_from_slice(&self.0);
+    }
+    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+}

@@ -122,3 +122,26 @@ pub fn rigid_body_gauge(positions: &[f64], dim: usize) -> Result<Vec<usize>, Min
     chosen.sort_unstable();
     Ok(chosen)
 }
+
+/// Six linear gauge constraints for use with step frames: the centroid
+/// Σ\_v x\_v and the linearised orientation Σ\_v r\_v × x\_v (r\_v the positions at which
+/// they are built, about their centroid), each held at its value at `positions`.
+/// Returns (function, target, scale) triples; the scale Σ|a\_i| · max|x| is the size of
+/// the linear form (the targets may be near zero).
+pub fn rigid_body_constraints(
+    positions: &[f64],
+) -> Result<Vec<(crate::LinearFunction, f64, f64)>, MinimizeError> {
+    let modes = rigid_body_modes(positions, 3)?;
+    let xmax = positions
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    Ok(modes
+        .into_iter()
+        .map(|m| {
+            let t: f64 = m.iter().zip(positions).map(|(a, b)| a * b).sum();
+            let scale = m.iter().map(|a| a.abs()).sum::<f64>() * xmax;
+            (crate::LinearFunction(m), t, scale.max(f64::MIN_POSITIVE))
+        })
+        .collect())
+}

@@ -55,12 +55,14 @@ pub mod vesicle;
 
 pub use error::MinimizeError;
 pub use factor::ShiftedCholesky;
-pub use function::SmoothFunction;
-pub use gauge::{rigid_body_gauge, rigid_body_modes};
+pub use function::{LinearFunction, SmoothFunction};
+pub use gauge::{rigid_body_constraints, rigid_body_gauge, rigid_body_modes};
 pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
-pub use problem::{Constraint, Problem, Term};
+pub use problem::{Constraint, Problem, StepFrames, Term};
 pub use solver::{Counts, IterationRecord, Minimizer, Outcome, Settings, State, StepKind};
-pub use vesicle::{ElasticFunction, FoldGuard, VesicleProblem, VesicleReport};
+pub use vesicle::{
+    ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,
+};
 
 pub use faer::Par;

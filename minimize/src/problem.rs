@@ -50,6 +50,20 @@ pub struct Problem {
     constraints: Vec<Constraint>,
     fixed: Vec<bool>,
     metric: Vec<f64>,
+    frames: Option<Box<dyn StepFrames>>,
+}
+
+/// Per-vertex step directions (for 3 coordinates per vertex): the Newton step of
+/// vertex v is B\_v s\_v with B\_v the first `dims()[v]` columns of an orthonormal frame
+/// recomputed from x every iteration. With one column (the vertex normal) on the
+/// fluid vertices, fluid steps are normal-only: the nearly flat tangential
+/// (vertex-sliding) modes of a fluid membrane are removed from the Newton system.
+pub trait StepFrames: Send + Sync {
+    /// Number of step directions per vertex (0 to 3), fixed per topology.
+    fn dims(&self) -> Vec<usize>;
+    /// Frames at `x`: `out[v]` holds the directions of vertex v as columns
+    /// (`out[v][3p..3p+3]` is direction p).
+    fn frames(&self, x: &[f64], out: &mut [[f64; 9]]);
 }
 
 impl std::fmt::Debug for Problem {
@@ -101,6 +115,7 @@ impl Problem {
             constraints: Vec::new(),
             fixed: vec![false; dim],
             metric: vec![1.0; dim],
+            frames: None,
         })
     }
 
@@ -157,6 +172,23 @@ impl Problem {
             scale,
         });
         Ok(self.constraints.len() - 1)
+    }
+
+    /// Adds `c(x) = target` with an explicit residual scale (for a target near zero,
+    /// such as a gauge constraint, where |target| is no scale).
+    pub fn add_constraint_with_scale(
+        &mut self,
+        name: &str,
+        function: Box<dyn SmoothFunction>,
+        target: f64,
+        scale: f64,
+    ) -> Result<usize, MinimizeError> {
+        if !(scale > 0.0 && scale.is_finite()) {
+            return Err(invalid("constraint scale", scale, "finite and > 0"));
+        }
+        let i = self.add_constraint(name, function, target)?;
+        self.constraints[i].scale = scale;
+        Ok(i)
     }
 
     /// Changes the weight of term `index` (stiffness continuation).
@@ -229,6 +261,33 @@ impl Problem {
         }
         self.metric = metric;
         Ok(())
+    }
+
+    /// Restricts Newton steps to per-vertex directions (see [`StepFrames`]). Use
+    /// linear gauge constraints ([`crate::rigid_body_constraints`]) instead of fixed
+    /// coordinates with frames.
+    pub fn set_step_frames(&mut self, frames: Box<dyn StepFrames>) -> Result<(), MinimizeError> {
+        if frames.dims().len() * 3 != self.dim {
+            return Err(invalid(
+                "step frames",
+                frames.dims().len(),
+                "one per 3 coordinates",
+            ));
+        }
+        if self.fixed.iter().any(|f| *f) {
+            return Err(invalid(
+                "step frames",
+                "fixed coordinates",
+                "no fixed coordinates",
+            ));
+        }
+        self.frames = Some(frames);
+        Ok(())
+    }
+
+    /// The step frames, if set.
+    pub fn step_frames(&self) -> Option<&dyn StepFrames> {
+        self.frames.as_deref()
     }
 
     /// The energy terms.

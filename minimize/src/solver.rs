@@ -425,16 +425,18 @@ impl Minimizer {
                     a[(j, i)] = v;
                 }
             }
-            let pinv = SymPinv::new(a, 1e-14);
+            let pinv = SymPinv::new(a, 1e-12);
             let mut mu = vec![0.0; m];
             pinv.solve(&self.residuals, &mut mu);
-            for (k, &i) in self.assembly.free.iter().enumerate() {
+            let mut corr = vec![0.0; self.assembly.n()];
+            for (k, c) in corr.iter_mut().enumerate() {
                 let mut s = 0.0;
                 for (row, mk) in self.cons.iter().zip(&mu) {
                     s += row[k] * mk;
                 }
-                x[i] -= s / metric[k];
+                *c = -s / metric[k];
             }
+            self.assembly.axpy_full(x, 1.0, &corr);
         }
         Err(Failure::Restoration(best, self.settings.max_restorations))
     }
@@ -464,7 +466,7 @@ impl Minimizer {
                 .map(|((c, g), w)| c * g / w)
                 .sum::<f64>();
         }
-        SymPinv::new(a, 1e-14).solve(&b, nu);
+        SymPinv::new(a, 1e-12).solve(&b, nu);
         pg.copy_from_slice(g);
         for (row, &v) in self.cons.iter().zip(nu.iter()) {
             axpy(pg, v, row);
@@ -565,7 +567,10 @@ impl Minimizer {
     ) -> Result<Outcome, MinimizeError> {
         self.check_shape(problem, x0)?;
         let start = Instant::now();
+        // Every run starts afresh, so that the same input gives the same result.
         self.counts = Counts::default();
+        self.last_shift = 0.0;
+        self.factor_x.clear();
         let mut x = x0.to_vec();
         let initial = State {
             x: x.clone(),
@@ -576,6 +581,7 @@ impl Minimizer {
             gradient: f64::INFINITY,
             constraint_residual: problem.constraint_residual(&x),
         };
+        self.assembly.update_frames(problem, &x);
         if let Err(f) = self.restore(problem, &mut x) {
             return Err(self.fail(f, 0, initial));
         }
@@ -710,6 +716,7 @@ impl Minimizer {
                 });
             }
             *iteration += 1;
+            self.assembly.update_frames(problem, x);
             // Gradient, constraint gradients, multipliers, projected gradient.
             self.counts.gradients += 1;
             self.assembly.energy_gradient(problem, x, &mut g);

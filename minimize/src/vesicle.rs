@@ -13,11 +13,18 @@
 //!   the line search then backs away from (typed error `Tangled` at the start).
 //!
 //! Tangential modes: in the fluid the energy barely changes when vertices slide along
-//! the surface. Here they are handled by the inertia control (a shift δM makes the
-//! factor positive definite) and by projected CG, which only recovers the Newton step
-//! in directions where the reduced Hessian has curvature; nearly flat tangential
-//! directions get the regularised step. No mesh-quality term is added, so the energy
-//! minimised is exactly the paper's.
+//! the surface, and the discrete star_perp energy even decreases slightly by sliding
+//! (negative tangential eigenvalues: the mesh distorts). [`StepMode::NormalFluid`]
+//! removes them: fluid vertices step along their normal only (per-vertex frames,
+//! [`crate::StepFrames`]; solid and boundary vertices keep all three directions), the
+//! rigid motions are fixed by six linear constraints, and
+//! [`VesicleProblem::tangential_average`] (Surface Evolver's `V`) re-spaces the fluid
+//! vertices between runs. With it a fluid vesicle reaches the paper's 1e-9 step in a
+//! handful of Newton iterations; the test `converged_energy_does_not_depend_on_the_tangential_treatment`
+//! checks that averaging and full-coordinate steps change the energy by less than the
+//! discretisation error. [`StepMode::FullCoordinates`] (all coordinates, six fixed
+//! gauge coordinates) is kept for comparison and for solids: there the Newton steps
+//! wander in the nearly flat tangential modes at the 1e-8 level.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -31,8 +38,56 @@ use nalgebra::Vector3;
 
 use crate::error::MinimizeError;
 use crate::function::SmoothFunction;
-use crate::gauge::rigid_body_gauge;
-use crate::problem::Problem;
+use crate::gauge::{rigid_body_constraints, rigid_body_gauge};
+use crate::problem::{Problem, StepFrames};
+
+/// How Newton steps move the vertices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepMode {
+    /// All coordinates move; rigid motions gauge-fixed by six fixed coordinates.
+    FullCoordinates,
+    /// Fluid vertices move along their normal only (tangential modes removed from the
+    /// Newton system); solid and boundary vertices move freely; rigid motions fixed by
+    /// six linear constraints. Combine with [`VesicleProblem::tangential_average`]
+    /// between runs (Surface Evolver's `V`).
+    NormalFluid,
+}
+
+/// Normal-only frames on fluid vertices (area-weighted vertex normal), full frames elsewhere.
+pub struct NormalFrames {
+    triangles: Vec<[u32; 3]>,
+    fluid: Vec<bool>,
+}
+
+impl StepFrames for NormalFrames {
+    fn dims(&self) -> Vec<usize> {
+        self.fluid.iter().map(|f| if *f { 1 } else { 3 }).collect()
+    }
+    fn frames(&self, x: &[f64], out: &mut [[f64; 9]]) {
+        let mut normals = vec![Vector3::zeros(); self.fluid.len()];
+        let p = |v: u32| {
+            Vector3::new(
+                x[3 * v as usize],
+                x[3 * v as usize + 1],
+                x[3 * v as usize + 2],
+            )
+        };
+        for &[a, b, c] in &self.triangles {
+            let n = (p(b) - p(a)).cross(&(p(c) - p(a)));
+            for v in [a, b, c] {
+                normals[v as usize] += n;
+            }
+        }
+        for (v, o) in out.iter_mut().enumerate() {
+            if self.fluid[v] {
+                let n = normals[v].normalize();
+                *o = [n.x, n.y, n.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            } else {
+                *o = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+            }
+        }
+    }
+}
 
 fn elastic_err(e: elastic::ElasticError) -> MinimizeError {
     MinimizeError::BadFunction {
@@ -201,6 +256,23 @@ impl VesicleProblem {
         p: &Parameters,
         reduced_volume: f64,
     ) -> Result<Self, MinimizeError> {
+        Self::with_step_mode(
+            surface,
+            reference,
+            p,
+            reduced_volume,
+            StepMode::FullCoordinates,
+        )
+    }
+
+    /// As [`Self::new`] with a choice of [`StepMode`].
+    pub fn with_step_mode(
+        surface: &Surface,
+        reference: &[Vector3<f64>],
+        p: &Parameters,
+        reduced_volume: f64,
+        mode: StepMode,
+    ) -> Result<Self, MinimizeError> {
         if !(reduced_volume > 0.0 && reduced_volume <= 1.0) {
             return Err(MinimizeError::InvalidInput {
                 field: "reduced_volume",
@@ -284,7 +356,23 @@ impl VesicleProblem {
             v_target,
         )?;
         problem.add_term("fold guard", Box::new(FoldGuard::new(surface)), 0.0)?;
-        problem.fix(&rigid_body_gauge(&x, 3)?)?;
+        match mode {
+            StepMode::FullCoordinates => problem.fix(&rigid_body_gauge(&x, 3)?)?,
+            StepMode::NormalFluid => {
+                for (f, t, scale) in rigid_body_constraints(&x)? {
+                    problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
+                }
+                let fluid = surface
+                    .vertex_classes()
+                    .iter()
+                    .map(|c| *c == VertexClass::Fluid)
+                    .collect();
+                problem.set_step_frames(Box::new(NormalFrames {
+                    triangles: surface.triangles().to_vec(),
+                    fluid,
+                }))?;
+            }
+        }
         let mut star = vec![0.0; n];
         mesh::geometry::vertex_star_areas(surface.positions(), surface.topology(), &mut star);
         let metric: Vec<f64> = star.iter().flat_map(|a| [a / 3.0; 3]).collect();
@@ -330,6 +418,44 @@ impl VesicleProblem {
     /// The flat coordinates of the mesh's current positions.
     pub fn initial_coordinates(&self) -> Vec<f64> {
         flatten(self.surface.positions())
+    }
+
+    /// Tangential vertex averaging of the fluid vertices (Surface Evolver's `V`): each
+    /// fluid vertex moves by `fraction` of the way to its ring centroid, projected onto
+    /// its tangent plane. Changes the energy only at the level of the discretisation
+    /// error; re-minimise (and restore the constraints) afterwards.
+    pub fn tangential_average(&self, x: &mut [f64], fraction: f64) {
+        let topo = self.surface.topology();
+        let classes = self.surface.vertex_classes();
+        let old = x.to_vec();
+        let frames = NormalFrames {
+            triangles: self.surface.triangles().to_vec(),
+            fluid: vec![true; classes.len()],
+        };
+        let mut b = vec![[0.0; 9]; classes.len()];
+        frames.frames(&old, &mut b);
+        for (v, c) in classes.iter().enumerate() {
+            if *c != VertexClass::Fluid {
+                continue;
+            }
+            let ring = topo.ring(v);
+            if ring.is_empty() {
+                continue;
+            }
+            let mut centroid = Vector3::zeros();
+            for &u in ring {
+                let u = u as usize;
+                centroid += Vector3::new(old[3 * u], old[3 * u + 1], old[3 * u + 2]);
+            }
+            centroid /= ring.len() as f64;
+            let here = Vector3::new(old[3 * v], old[3 * v + 1], old[3 * v + 2]);
+            let n = Vector3::new(b[v][0], b[v][1], b[v][2]);
+            let mut d = centroid - here;
+            d -= n * n.dot(&d);
+            for a in 0..3 {
+                x[3 * v + a] += fraction * d[a];
+            }
+        }
     }
 
     /// Energies and geometry of the state `x`.

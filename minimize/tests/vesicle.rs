@@ -1,6 +1,6 @@
 //! The minimiser on `elastic` vesicle problems (issue 6, acceptance item 1, first part).
 
-use minimize::{ElasticFunction, Minimizer, Settings, SmoothFunction, VesicleProblem};
+use minimize::{ElasticFunction, Minimizer, Settings, SmoothFunction, StepMode, VesicleProblem};
 use std::sync::Arc;
 
 /// The adapter reproduces the elastic functional's value, gradient and Hessian
@@ -119,4 +119,107 @@ fn folded_vesicle_is_a_tangled_error() {
         Err(minimize::MinimizeError::Tangled { reason, .. }) => assert!(reason.contains("fold")),
         other => panic!("expected Tangled, got {:?}", other.map(|o| o.state.energy)),
     }
+}
+
+fn prolate_start(subdivisions: u32) -> mesh::Surface {
+    let mut surface = mesh::icosphere(subdivisions).unwrap();
+    for p in surface.positions_mut() {
+        p.z *= 1.25;
+        p.x *= 0.95;
+    }
+    surface
+}
+
+/// A fluid vesicle at v̄ = 0.9 with normal-only fluid steps converges to the paper's
+/// criterion (Newton step below 1e-9, SI section 4) at a minimum (lowest constrained
+/// eigenvalue positive), to the prolate shape (one long axis), with E/(8πB) between
+/// the sphere's 1 and the start. 1280 facets: measured E/(8πB) = 1.19270, 9 iterations.
+#[test]
+fn fluid_vesicle_at_reduced_volume_0p9_relaxes_to_a_prolate_minimum() {
+    let surface = prolate_start(3);
+    let params = elastic::Parameters::default();
+    let v = VesicleProblem::with_step_mode(
+        &surface,
+        surface.positions(),
+        &params,
+        0.9,
+        StepMode::NormalFluid,
+    )
+    .unwrap();
+    let x0 = v.initial_coordinates();
+    let mut solver = Minimizer::new(&v.problem, Settings::default()).unwrap();
+    let out = solver.minimize(&v.problem, &x0).unwrap();
+    let r = v.report(&out.state.x).unwrap();
+    assert!(out.state.step < 1e-9, "step {}", out.state.step);
+    assert!(out.state.constraint_residual <= 1e-12);
+    assert!((r.reduced_volume - 0.9).abs() < 1e-10);
+    assert!(
+        out.lowest_eigenvalue.unwrap() > 0.0,
+        "{:?}",
+        out.lowest_eigenvalue
+    );
+    assert!(
+        r.energy_over_8pi_b > 1.0 && r.energy_over_8pi_b < 1.3,
+        "{}",
+        r.energy_over_8pi_b
+    );
+    assert!(out.iterations < 30, "iterations {}", out.iterations);
+    // Prolate: the largest extent exceeds the other two by more than 30%.
+    let ext: Vec<f64> = (0..3)
+        .map(|k| {
+            let c = out.state.x.iter().skip(k).step_by(3);
+            c.clone().fold(f64::MIN, |m, v| m.max(*v)) - c.fold(f64::MAX, |m, v| m.min(*v))
+        })
+        .collect();
+    let mut sorted = ext.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert!(
+        sorted[2] > 1.3 * sorted[1] && sorted[1] < 1.05 * sorted[0],
+        "extents {ext:?}"
+    );
+}
+
+/// The tangential treatment does not change the converged energy beyond the
+/// discretisation error: normal-only steps, then tangential vertex averaging and
+/// re-minimisation, against full-coordinate steps (which let vertices slide). Measured
+/// at 1280 facets: the three energies agree to 5e-4 relative, while the energy itself
+/// changes by 2e-3 between 1280 and 5120 facets (the discretisation error).
+#[test]
+fn converged_energy_does_not_depend_on_the_tangential_treatment() {
+    let surface = prolate_start(3);
+    let params = elastic::Parameters::default();
+    let normal = VesicleProblem::with_step_mode(
+        &surface,
+        surface.positions(),
+        &params,
+        0.9,
+        StepMode::NormalFluid,
+    )
+    .unwrap();
+    let mut solver = Minimizer::new(&normal.problem, Settings::default()).unwrap();
+    let first = solver
+        .minimize(&normal.problem, &normal.initial_coordinates())
+        .unwrap();
+    let mut x = first.state.x.clone();
+    normal.tangential_average(&mut x, 0.5);
+    let second = solver.minimize(&normal.problem, &x).unwrap();
+    assert!(second.state.step < 1e-9);
+    let e1 = first.state.energy;
+    let e2 = second.state.energy;
+    assert!((e1 - e2).abs() < 5e-4 * e1, "{e1} vs {e2} after averaging");
+
+    let full = VesicleProblem::new(&surface, surface.positions(), &params, 0.9).unwrap();
+    let settings = Settings {
+        step_tolerance: 1e-6,
+        saddle_check: false,
+        max_iterations: 60,
+        ..Settings::default()
+    };
+    let mut solver_full = Minimizer::new(&full.problem, settings).unwrap();
+    // Full-coordinate steps do not reach a tight step (vertex sliding); take the last state.
+    let e3 = match solver_full.minimize(&full.problem, &full.initial_coordinates()) {
+        Ok(o) => o.state.energy,
+        Err(e) => e.last_state().expect("a run error keeps its state").energy,
+    };
+    assert!((e1 - e3).abs() < 5e-4 * e1, "{e1} (normal) vs {e3} (full)");
 }

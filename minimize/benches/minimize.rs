@@ -1,0 +1,42 @@
+//! Time of whole minimisations: a fluid vesicle relaxed from a stretched icosphere to
+//! v̄ = 0.9 (prolate) with normal-only fluid steps, to the paper's 1e-9 Newton step,
+//! on 1,280 and 5,120 facets (star_perp bending, bordered Newton, saddle check).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use minimize::{Minimizer, Settings, StepMode, VesicleProblem};
+use std::hint::black_box;
+
+fn fluid_prolate(c: &mut Criterion) {
+    let mut group = c.benchmark_group("fluid_vesicle_v0.9");
+    group.sample_size(10);
+    for subdivisions in [3u32, 4] {
+        let mut surface = mesh::icosphere(subdivisions).expect("icosphere");
+        for p in surface.positions_mut() {
+            p.z *= 1.25;
+            p.x *= 0.95;
+        }
+        let params = elastic::Parameters::default();
+        let v = VesicleProblem::with_step_mode(
+            &surface,
+            surface.positions(),
+            &params,
+            0.9,
+            StepMode::NormalFluid,
+        )
+        .expect("problem");
+        let x0 = v.initial_coordinates();
+        let mut solver = Minimizer::new(&v.problem, Settings::default()).expect("minimizer");
+        group.bench_function(format!("{}_facets", surface.n_facets()), |b| {
+            b.iter(|| {
+                let out = solver
+                    .minimize(&v.problem, black_box(&x0))
+                    .expect("converges");
+                black_box(out.state.energy)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, fluid_prolate);
+criterion_main!(benches);
