@@ -26,7 +26,7 @@
 use crate::error::{MeshError, Result};
 use crate::geometry;
 use crate::outline::Outline;
-use crate::planar::{self, b_point, mesh_wedge, DIR_B, ON_A, ON_B, ORIGIN, OUTLINE, RIM};
+use crate::planar::{self, b_point, mesh_wedge, DIR_B, LAYER, ON_A, ON_B, ORIGIN, OUTLINE, RIM};
 use crate::surface::Surface;
 use crate::topology::Region;
 use nalgebra::Vector3;
@@ -266,9 +266,11 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     let gamma = spec.grading;
     let wedge = PI / 6.0;
 
-    // Outline samples (θ_k), equally spaced in arc length at h0. (The notches of strongly
-    // petaled outlines, radius of curvature 0.005 r0 at α = 3.5, are not resolved below h0.)
-    let h_out = |_t: f64| h0;
+    // Outline samples (θ_k), spaced by the curvature-aware size h(θ) ≤ h0 (see
+    // `OutlineSpacing`): the notches of strongly petaled outlines (radius of curvature
+    // 0.005 r0 at α = 3.5) and the narrow fluid creases between petals are resolved.
+    let spacing = OutlineSpacing::new(&guess, h0, rho);
+    let h_out = |t: f64| spacing.at(t);
     let thetas: Vec<f64> =
         planar::sample_by_size(&|u| guess.speed(u * wedge) * wedge, &|u| h_out(u * wedge))
             .into_iter()
@@ -447,8 +449,31 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
                 chain.push(pts.len() - 1);
             }
         };
-        push_line(&mut pts, &mut fl, &mut chain_a, [1.0, 0.0], 0.0, r_a, ON_A);
-        push_line(&mut pts, &mut fl, &mut chain_b, DIR_B, 0.0, r_b, ON_B);
+        // First row of the band: on each side of the outline an offset chain through the
+        // apexes of equilateral triangles on the inner outline edges. The end edges (which
+        // meet a mirror line at a right angle) get instead an isosceles right triangle whose
+        // apex is the chain's end point on the mirror line, one edge length from the outline:
+        // its angles stay near 90° and 45° however much the outline turns there.
+        let n_line = line.len();
+        let e_a = dist(line[0], line[1]);
+        let e_b = dist(line[n_line - 2], line[n_line - 1]);
+        push_line(
+            &mut pts,
+            &mut fl,
+            &mut chain_a,
+            [1.0, 0.0],
+            0.0,
+            r_a - e_a,
+            ON_A,
+        );
+        pts.push([r_a - e_a, 0.0]);
+        fl.push(ON_A | LAYER);
+        chain_a.push(pts.len() - 1);
+        push_line(&mut pts, &mut fl, &mut chain_b, DIR_B, 0.0, r_b - e_b, ON_B);
+        pts.push(b_point(r_b - e_b, rho));
+        fl.push(ON_B | LAYER);
+        chain_b.push(pts.len() - 1);
+        let (solid_end_a, solid_end_b) = (chain_a[chain_a.len() - 1], chain_b[chain_b.len() - 1]);
         let out_start = pts.len();
         for (k, p) in line.iter().enumerate() {
             if k + 1 == line.len() {
@@ -470,16 +495,50 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
         chain_b.push(out_end);
         chain_a_out.push(out_start);
         chain_b_out.push(out_end);
+        pts.push([r_a + e_a, 0.0]);
+        fl.push(ON_A | LAYER);
+        chain_a_out.push(pts.len() - 1);
+        pts.push(b_point(r_b + e_b, rho));
+        fl.push(ON_B | LAYER);
+        chain_b_out.push(pts.len() - 1);
+        let (fluid_end_a, fluid_end_b) = (pts.len() - 2, pts.len() - 1);
         push_line(
             &mut pts,
             &mut fl,
             &mut chain_a_out,
             [1.0, 0.0],
-            r_a,
+            r_a + e_a,
             rho,
             ON_A,
         );
-        push_line(&mut pts, &mut fl, &mut chain_b_out, DIR_B, r_b, rho, ON_B);
+        push_line(
+            &mut pts,
+            &mut fl,
+            &mut chain_b_out,
+            DIR_B,
+            r_b + e_b,
+            rho,
+            ON_B,
+        );
+        // The offset chains (solid side on the left of the counter-clockwise outline).
+        for (side, start, end) in [
+            (1.0, solid_end_a, solid_end_b),
+            (-1.0, fluid_end_a, fluid_end_b),
+        ] {
+            let mut chain = vec![start];
+            for k in 1..n_line - 2 {
+                let (p, q) = (line[k], line[k + 1]);
+                let h = 0.5 * 3f64.sqrt() * side;
+                pts.push([
+                    0.5 * (p[0] + q[0]) - h * (q[1] - p[1]),
+                    0.5 * (p[1] + q[1]) + h * (q[0] - p[0]),
+                ]);
+                fl.push(LAYER);
+                chain.push(pts.len() - 1);
+            }
+            chain.push(end);
+            cons.extend(chain.windows(2).map(|w| [w[0], w[1]]));
+        }
         let rim_start = pts.len();
         for (k, &t) in rim_theta.iter().enumerate() {
             let mut p = [rho * t.cos(), rho * t.sin()];
@@ -647,6 +706,107 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
         boundary_loop: loops.into_iter().next().unwrap(),
         symmetry,
     })
+}
+
+fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
+    (p[0] - q[0]).hypot(p[1] - q[1])
+}
+
+/// Curvature-aware spacing of the outline samples over the wedge `0 ≤ θ ≤ π/6`.
+///
+/// The raw size at θ is the smallest of `h0`, `C_CURV ρ(θ)` (ρ the radius of curvature of
+/// eq M1, so each outline edge turns by at most `C_CURV` radians), `C_CREASE √(d² + ρ_n²)`
+/// (d the distance to the mirror line θ = π/6 and ρ_n the notch radius: the fluid crease
+/// between two petals is 2d wide, and the band's offset row must fit inside it) and half the
+/// gap to the rim, and at most a quarter of the wedge's arc. It is then limited to grow by at most `GROWTH` per unit arc length, so that
+/// adjacent outline edges differ by a ratio of at most about `1 + GROWTH`.
+struct OutlineSpacing {
+    theta: Vec<f64>,
+    h: Vec<f64>,
+}
+
+const C_CURV: f64 = 0.4;
+const C_CREASE: f64 = 0.5;
+const GROWTH: f64 = 0.2;
+
+impl OutlineSpacing {
+    fn new(outline: &Outline, h0: f64, rho: f64) -> Self {
+        let n = 4000;
+        let wedge = PI / 6.0;
+        let theta: Vec<f64> = (0..=n).map(|i| wedge * i as f64 / n as f64).collect();
+        let s: Vec<f64> = std::iter::once(0.0)
+            .chain(theta.windows(2).scan(0.0, |acc, w| {
+                *acc += outline.speed(0.5 * (w[0] + w[1])) * (w[1] - w[0]);
+                Some(*acc)
+            }))
+            .collect();
+        let arc = s[n];
+        let rho_notch = 1.0 / outline.curvature(wedge);
+        // Pointwise bounds.
+        let raw: Vec<f64> = theta
+            .iter()
+            .map(|&t| {
+                let r = outline.radius(t);
+                let d = r * (wedge - t).sin();
+                let curv = outline.curvature(t);
+                let mut v = h0
+                    .min(C_CREASE * d.hypot(rho_notch))
+                    .min(0.5 * (rho - r))
+                    .min(arc / 4.0);
+                if curv > 0.0 {
+                    v = v.min(C_CURV / curv);
+                }
+                v
+            })
+            .collect();
+        // The curvature of eq M1 varies faster than the spacing near the notches (×14 over
+        // the last 5% of the wedge at α = 3.5): bound each edge by the smallest raw size
+        // within one edge length on either side, so no edge spans a sharper stretch.
+        let mut h = window_min(&s, &raw, &raw);
+        let grade = |h: &mut Vec<f64>| {
+            for i in 1..=n {
+                h[i] = h[i].min(h[i - 1] + GROWTH * (s[i] - s[i - 1]));
+            }
+            for i in (0..n).rev() {
+                h[i] = h[i].min(h[i + 1] + GROWTH * (s[i + 1] - s[i]));
+            }
+        };
+        grade(&mut h);
+        // Uniform spacing over the two edges next to each mirror line, where the band ends in
+        // an isosceles right triangle whose neighbour needs equal edges.
+        for end in [0, n] {
+            let reach = 2.5 * h[end];
+            let near: Vec<usize> = (0..=n)
+                .filter(|&i| (s[i] - s[end]).abs() <= reach)
+                .collect();
+            let m = near.iter().map(|&i| h[i]).fold(f64::INFINITY, f64::min);
+            for i in near {
+                h[i] = m;
+            }
+        }
+        grade(&mut h);
+        OutlineSpacing { theta, h }
+    }
+
+    /// Spacing at θ (linear interpolation in the table).
+    fn at(&self, t: f64) -> f64 {
+        let n = self.theta.len() - 1;
+        let x = (t / self.theta[n]).clamp(0.0, 1.0) * n as f64;
+        let i = (x.floor() as usize).min(n - 1);
+        let f = x - i as f64;
+        self.h[i] * (1.0 - f) + self.h[i + 1] * f
+    }
+}
+
+/// `out[i] = min { v[j] : |s[j] − s[i]| ≤ radius[i] }` on the increasing grid `s`.
+fn window_min(s: &[f64], v: &[f64], radius: &[f64]) -> Vec<f64> {
+    (0..s.len())
+        .map(|i| {
+            let lo = s.partition_point(|&x| x < s[i] - radius[i]);
+            let hi = s.partition_point(|&x| x <= s[i] + radius[i]);
+            v[lo..hi].iter().copied().fold(f64::INFINITY, f64::min)
+        })
+        .collect()
 }
 
 /// Minimum-angle target of the Delaunay refinement (degrees).

@@ -16,6 +16,8 @@ pub(crate) const ON_B: u8 = 2;
 pub(crate) const OUTLINE: u8 = 4;
 /// Vertex lies on the rim where the flat top meets the bottom.
 pub(crate) const RIM: u8 = 8;
+/// Vertex of an offset chain of the outline band (kept fixed, like the outline).
+pub(crate) const LAYER: u8 = 16;
 /// The wedge apex (on both mirror lines).
 pub(crate) const ORIGIN: u8 = ON_A | ON_B;
 
@@ -111,8 +113,11 @@ fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 
 /// Inserts centroids of facets whose longest non-constraint edge exceeds `1.2 h(centroid)`
 /// until none is left (constraint edges are sampled at the target length beforehand).
+/// Facets touching an outline vertex (the first row of the band, laid out by the caller) are
+/// left alone.
 fn refine_to_size(
     cdt: &mut Cdt,
+    flags: &[u8],
     size: &dyn Fn([f64; 2]) -> f64,
     max_vertices: usize,
 ) -> Result<()> {
@@ -120,7 +125,13 @@ fn refine_to_size(
         let mut new_points = Vec::new();
         let outer = outer_faces(cdt);
         for f in cdt.inner_faces() {
-            if outer[f.fix().index()] {
+            if outer[f.fix().index()]
+                || f.vertices().iter().any(|v| {
+                    flags
+                        .get(v.fix().index())
+                        .is_some_and(|&fl| fl & OUTLINE != 0)
+                })
+            {
                 continue;
             }
             let p = f.vertices().map(|v| v.position());
@@ -172,7 +183,7 @@ fn refine_angles(cdt: &mut Cdt, angle_deg: f64) {
 }
 
 /// One pass of vertex averaging: free vertices move halfway to the mean of their neighbours,
-/// mirror-line vertices slide along their line; outline, rim and apex stay fixed. A move that
+/// mirror-line vertices slide along their line; outline, band-chain, rim and apex stay fixed. A move that
 /// would invert a triangle of the star is rejected.
 fn smooth(points: &mut [[f64; 2]], flags: &[u8], triangles: &[[u32; 3]], len_b: f64) {
     let n = points.len();
@@ -192,7 +203,7 @@ fn smooth(points: &mut [[f64; 2]], flags: &[u8], triangles: &[[u32; 3]], len_b: 
     }
     for v in 0..n {
         let fl = flags[v];
-        if fl & (OUTLINE | RIM) != 0 || fl == ORIGIN || nbr[v].is_empty() {
+        if fl & (OUTLINE | RIM | LAYER) != 0 || fl == ORIGIN || nbr[v].is_empty() {
             continue;
         }
         let mut m = [0.0, 0.0];
@@ -273,7 +284,7 @@ fn mesh_wedge_inner(
 ) -> Result<PlanarMesh> {
     let n0 = points.len();
     let mut cdt = build(&points, constraints)?;
-    refine_to_size(&mut cdt, size, max_vertices)?;
+    refine_to_size(&mut cdt, &flags, size, max_vertices)?;
     refine_angles(&mut cdt, angle_deg);
     let (mut pts, mut tris) = extract(&cdt, n0, &mut flags);
     // Vertex averaging with Delaunay re-triangulation after each pass; the angle refinement
@@ -298,7 +309,7 @@ fn mesh_wedge_inner(
 /// Parameters `s_0 = 0 < s_1 < … < s_n = length` along a curve of arc-length element `speed(u)`
 /// on `u ∈ [0, 1]`, spaced by the local target length `h(u)`: equal steps of `∫ speed/h du`.
 pub(crate) fn sample_by_size(speed: &dyn Fn(f64) -> f64, h: &dyn Fn(f64) -> f64) -> Vec<f64> {
-    let m = 2000;
+    let m = 8000;
     let mut cum = vec![0.0; m + 1];
     let g = |u: f64| speed(u) / h(u);
     let mut prev = g(0.0);
