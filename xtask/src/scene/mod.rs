@@ -230,3 +230,65 @@ fn tension_summary(t: &tension::TensionSummary) -> String {
     ));
     s
 }
+
+#[cfg(test)]
+mod robustness {
+    //! Property tests standing in for a fuzz target (cargo-fuzz needs a nightly toolchain, which this machine
+    //! cannot fetch): random and mutated scene files never panic, and every failure is a typed error.
+    use super::*;
+    use proptest::prelude::*;
+
+    const VALID: &str = "[membrane]\ndppc_wt_percent = 50.0\nliquidus = \"monotone\"\n[phase]\ntemperatures_c = [34.0, 30.0]\n\
+                         [vesicle]\ndiameter_um = 30.0\n[cooling]\nrate_c_per_min = 3.0\nstart_c = 40.0\nend_c = 30.0\n\
+                         [tension]\nrtol = 1e-6\noutput_points = 11\n";
+
+    fn run_text(text: &str) -> Result<SceneOutput, XtaskError> {
+        let loaded = parse(text, "fuzz.toml", PathBuf::from("."))?;
+        run(&loaded)
+    }
+
+    fn value() -> impl Strategy<Value = String> {
+        prop_oneof![
+            Just("nan".to_string()),
+            Just("inf".to_string()),
+            Just("-inf".to_string()),
+            Just("1e308".to_string()),
+            Just("-1e308".to_string()),
+            Just("0".to_string()),
+            Just("\"text\"".to_string()),
+            Just("[]".to_string()),
+            Just("true".to_string()),
+            (-1e3f64..1e3).prop_map(|v| format!("{v:?}")),
+            (-1e-9f64..1e-9).prop_map(|v| format!("{v:e}")),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// Replacing any one value of a valid scene by an arbitrary one never panics and never yields NaN.
+        #[test]
+        fn mutated_values_never_panic(line in 0usize..18, v in value()) {
+            let lines: Vec<String> = VALID
+                .lines()
+                .enumerate()
+                .map(|(i, l)| match l.split_once(" = ") {
+                    Some((k, _)) if i == line => format!("{k} = {v}"),
+                    _ => l.to_string(),
+                })
+                .collect();
+            if let Ok(out) = run_text(&lines.join("\n")) {
+                let json = serde_json::to_string(&out).unwrap();
+                prop_assert!(!json.contains("NaN") && !json.contains("inf"), "{}", json);
+            }
+        }
+
+        /// Arbitrary bytes and truncations never panic.
+        #[test]
+        fn arbitrary_text_never_panics(cut in 0usize..400, junk in "\\PC{0,40}") {
+            let mut text: String = VALID.chars().take(cut).collect();
+            text.push_str(&junk);
+            let _ = run_text(&text);
+        }
+    }
+}
