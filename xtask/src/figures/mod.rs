@@ -1,0 +1,108 @@
+//! `cargo xtask reproduce-figures`: the paper's figures as data (CSV) and images (SVG, PNG), and REPORT.md.
+
+mod phase_figures;
+mod tension_figures;
+
+use std::{path::PathBuf, time::Instant};
+
+use crate::{
+    error::XtaskError,
+    output::{prepare_dir, write_atomic},
+    report::Report,
+};
+
+/// Every figure this command can produce.
+pub const FIGURES: &[&str] = &["fig1b", "fig1c", "fig5", "fig2"];
+
+/// Command-line options.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Figures to produce (all if empty).
+    pub only: Vec<String>,
+}
+
+impl Options {
+    /// Parses `[--out DIR] [--only a,b]`.
+    pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
+        let mut out = PathBuf::from("figures");
+        let mut only = Vec::new();
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--out" => {
+                    out = PathBuf::from(
+                        it.next()
+                            .ok_or_else(|| XtaskError::Usage("`--out` needs a folder".into()))?,
+                    )
+                }
+                "--only" => {
+                    let list = it
+                        .next()
+                        .ok_or_else(|| XtaskError::Usage("`--only` needs a comma-separated list".into()))?;
+                    for f in list.split(',').map(str::trim).filter(|f| !f.is_empty()) {
+                        if !FIGURES.contains(&f) {
+                            return Err(XtaskError::Usage(format!(
+                                "`--only`: unknown figure `{f}`; valid: {}",
+                                FIGURES.join(", ")
+                            )));
+                        }
+                        only.push(f.to_string());
+                    }
+                }
+                other => {
+                    return Err(XtaskError::Usage(format!(
+                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST)"
+                    )))
+                }
+            }
+        }
+        Ok(Self { out, only })
+    }
+
+    fn wants(&self, fig: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|f| f == fig)
+    }
+}
+
+/// The three compositions of Figure 1B/C, DPPC wt%.
+pub const COMPOSITIONS_WT: [f64; 3] = [30.0, 50.0, 70.0];
+
+/// Runs the requested figures and writes REPORT.md.
+pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
+    prepare_dir(&opts.out)?;
+    let mut report = Report::default();
+    let start = Instant::now();
+    if opts.wants("fig1b") {
+        let t = Instant::now();
+        eprintln!("[fig1b] liquidus data and fits");
+        phase_figures::fig1b(opts, &mut report)?;
+        report.timing("fig1b: liquidus fits", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("fig1c") {
+        let t = Instant::now();
+        eprintln!("[fig1c] solid area fraction and equilibrium area");
+        phase_figures::fig1c(opts, &mut report)?;
+        report.timing("fig1c: phase anchors and curves", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("fig5") {
+        let t = Instant::now();
+        eprintln!("[fig5] tension histories (12 curves)");
+        tension_figures::fig5(opts, &mut report)?;
+        report.timing(
+            "fig5: tension histories and anchors",
+            t.elapsed().as_secs_f64(),
+        );
+    }
+    if opts.wants("fig2") {
+        let t = Instant::now();
+        eprintln!("[fig2] tension over vesicle size and solid fraction");
+        tension_figures::fig2(opts, &mut report)?;
+        report.timing("fig2: tension grid", t.elapsed().as_secs_f64());
+    }
+    report.timing("total", start.elapsed().as_secs_f64());
+    write_atomic(&opts.out.join("REPORT.md"), report.render().as_bytes())?;
+    eprintln!("wrote {}", opts.out.join("REPORT.md").display());
+    Ok(())
+}
