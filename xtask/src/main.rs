@@ -10,6 +10,7 @@ mod figures;
 mod output;
 mod peers;
 mod plot;
+mod render;
 mod report;
 mod scene;
 

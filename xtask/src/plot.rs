@@ -138,7 +138,8 @@ pub struct Figure {
     pub note: String,
 }
 
-fn ensure_font() {
+/// Registers the embedded font with plotters (once).
+pub fn ensure_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The font is compiled in; failing to parse it is a build defect caught by the figure tests.

@@ -1,5 +1,6 @@
 //! `cargo xtask reproduce-figures`: the paper's figures as data (CSV) and images (SVG, PNG), and REPORT.md.
 
+mod mesh_figures;
 mod phase_figures;
 mod tension_figures;
 
@@ -12,7 +13,7 @@ use crate::{
 };
 
 /// Every figure this command can produce.
-pub const FIGURES: &[&str] = &["fig1b", "fig1c", "fig5", "fig2"];
+pub const FIGURES: &[&str] = &["fig1b", "fig1c", "fig5", "fig2", "figS5"];
 
 /// Command-line options.
 #[derive(Debug, Clone)]
@@ -100,6 +101,12 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
         eprintln!("[fig2] tension over vesicle size and solid fraction");
         tension_figures::fig2(opts, &mut report)?;
         report.timing("fig2: tension grid", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("figS5") {
+        let t = Instant::now();
+        eprintln!("[figS5] composite-vesicle meshes");
+        mesh_figures::fig_s5(opts, &mut report)?;
+        report.timing("figS5: composite meshes", t.elapsed().as_secs_f64());
     }
     report.timing("total", start.elapsed().as_secs_f64());
     write_atomic(&opts.out.join("REPORT.md"), report.render().as_bytes())?;
