@@ -21,6 +21,11 @@ fn main() {
     for &t in &ts {
         for alpha in [1.0, 1.4, 2.1, 2.8, 3.5] {
             for phi_s in [0.01, 0.02, 0.08, 0.2] {
+                if let Ok(only) = std::env::var("ONLY") {
+                    if only != format!("{alpha}/{phi_s}") {
+                        continue;
+                    }
+                }
                 let mut spec = CompositeSpec::new(alpha, phi_s, 5000);
                 if t > 0.0 {
                     spec = spec.with_boundary_layer(t);

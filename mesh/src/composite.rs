@@ -236,13 +236,24 @@ fn layout(outer_radius: f64, spec: &CompositeSpec) -> Result<Layout> {
     })
 }
 
-/// Graded size `min_k (h_k + γ |p − P_k|)` over the outline samples `(P_k, h_k)`.
-fn graded_size(p: [f64; 2], samples: &[([f64; 2], f64)], gamma: f64) -> f64 {
+/// Graded size over the outline samples `(P_k, h_k)`: `min_k min(h_k + γ_f d_k, max(h_k, h0) + γ d_k)`
+/// with `d_k = |p − P_k|`. The band grows by γ per unit distance from the outline spacing `h0`;
+/// where the outline is sampled finer than `h0` (notches, creases, curved tips) the size first
+/// returns to `h0` at the faster rate `γ_f = max(γ, FAST_GRADING)`, so that resolving a notch
+/// does not refine a wide disk around it.
+fn graded_size(p: [f64; 2], samples: &[([f64; 2], f64)], gamma: f64, h0: f64) -> f64 {
+    let fast = gamma.max(FAST_GRADING);
     samples
         .iter()
-        .map(|(q, h)| h + gamma * (p[0] - q[0]).hypot(p[1] - q[1]))
+        .map(|(q, h)| {
+            let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+            (h + fast * d).min(h.max(h0) + gamma * d)
+        })
         .fold(f64::INFINITY, f64::min)
 }
+
+/// Growth rate of the size field away from outline samples finer than the band spacing.
+const FAST_GRADING: f64 = 0.5;
 
 /// Builds the composite-vesicle mesh (SI section 4, steps 1-4).
 ///
@@ -278,7 +289,7 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
             .collect();
     let guess_line: Vec<([f64; 2], f64)> =
         thetas.iter().map(|&t| (guess.point(t), h_out(t))).collect();
-    let size_top = |p: [f64; 2]| h_bg.min(graded_size(p, &guess_line, gamma));
+    let size_top = |p: [f64; 2]| h_bg.min(graded_size(p, &guess_line, gamma, h0));
 
     // Rim samples shared by top and bottom.
     let rim_theta: Vec<f64> = planar::sample_by_size(&|_| rho * wedge, &|u| {
@@ -415,7 +426,7 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
         .zip(&thetas)
         .map(|(p, &t)| (*p, h_out(t)))
         .collect();
-    let size_top = |p: [f64; 2]| h_bg.min(graded_size(p, &sized_line, gamma));
+    let size_top = |p: [f64; 2]| h_bg.min(graded_size(p, &sized_line, gamma, h0));
 
     // ---- Top wedge (flat). ----
     let (top, top_rim) = {
@@ -727,7 +738,7 @@ struct OutlineSpacing {
 
 const C_CURV: f64 = 0.4;
 const C_CREASE: f64 = 0.5;
-const GROWTH: f64 = 0.2;
+const GROWTH: f64 = 0.25;
 
 impl OutlineSpacing {
     fn new(outline: &Outline, h0: f64, rho: f64) -> Self {

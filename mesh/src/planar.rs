@@ -173,13 +173,38 @@ fn refine_to_size(
     ))
 }
 
-fn refine_angles(cdt: &mut Cdt, angle_deg: f64) {
+/// Delaunay refinement to `angle_deg` (constraint edges kept), then [`clear_band`].
+fn refine_angles(cdt: &mut Cdt, flags: &[u8], angle_deg: f64) {
     let n = cdt.num_vertices();
     let params = RefinementParameters::<f64>::new()
         .keep_constraint_edges()
         .with_angle_limit(AngleLimit::from_deg(angle_deg))
         .with_max_additional_vertices(n / 2 + 100);
     cdt.refine(params);
+    clear_band(cdt, flags);
+}
+
+/// Removes every added vertex adjacent to an outline vertex. The caller lays out the band's
+/// first row (outline edges, offset chains, their ends on the mirror lines) as constraint
+/// edges, but a refinement circumcenter can land behind an encroached constraint edge; without
+/// it the first row re-triangulates to its designed shape.
+fn clear_band(cdt: &mut Cdt, flags: &[u8]) {
+    let n0 = flags.len();
+    let stray: Vec<Point2<f64>> = cdt
+        .vertices()
+        .filter(|v| {
+            v.fix().index() >= n0
+                && v.out_edges().any(|e| {
+                    flags
+                        .get(e.to().fix().index())
+                        .is_some_and(|&fl| fl & OUTLINE != 0)
+                })
+        })
+        .map(|v| v.position())
+        .collect();
+    for p in stray {
+        cdt.locate_and_remove(p);
+    }
 }
 
 /// One pass of vertex averaging: free vertices move halfway to the mean of their neighbours,
@@ -285,7 +310,8 @@ fn mesh_wedge_inner(
     let n0 = points.len();
     let mut cdt = build(&points, constraints)?;
     refine_to_size(&mut cdt, &flags, size, max_vertices)?;
-    refine_angles(&mut cdt, angle_deg);
+    let initial_flags = flags.clone();
+    refine_angles(&mut cdt, &initial_flags, angle_deg);
     let (mut pts, mut tris) = extract(&cdt, n0, &mut flags);
     // Vertex averaging with Delaunay re-triangulation after each pass; the angle refinement
     // runs once more at the end (refining after every pass would compound the vertex count).
@@ -293,7 +319,9 @@ fn mesh_wedge_inner(
         smooth(&mut pts, &flags, &tris, len_b);
         let mut cdt = build(&pts, constraints)?;
         if pass + 1 == smoothing_passes {
-            refine_angles(&mut cdt, angle_deg);
+            refine_angles(&mut cdt, &initial_flags, angle_deg);
+        } else {
+            clear_band(&mut cdt, &initial_flags);
         }
         let (p, t) = extract(&cdt, n0, &mut flags);
         pts = p;

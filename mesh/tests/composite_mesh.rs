@@ -89,48 +89,87 @@ fn circular_boundary_length_converges_to_2pi_r0() {
     assert!(err[3] < 1e-4);
 }
 
+/// Facets touching the fluid-solid outline (either side): their minimum angle (degrees) and the
+/// longest fluid edge leaving an outline vertex.
+fn outline_facets(m: &mesh::CompositeMesh) -> (f64, f64) {
+    let s = &m.surface;
+    let on = |v: u32| s.vertex_classes()[v as usize] == VertexClass::Boundary;
+    let mut worst_edge = 0.0f64;
+    let mut touching = vec![];
+    for (f, tri) in s.triangles().iter().enumerate() {
+        if !tri.iter().any(|&v| on(v)) {
+            continue;
+        }
+        touching.push(f);
+        if s.regions()[f] == Region::Fluid {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                if on(a) || on(b) {
+                    let l = (s.positions()[a as usize] - s.positions()[b as usize]).norm();
+                    worst_edge = worst_edge.max(l);
+                }
+            }
+        }
+    }
+    assert!(touching.len() >= 2 * m.boundary_loop.len());
+    (s.min_angle_of(touching).to_degrees(), worst_edge)
+}
+
+/// Acceptance bound on the minimum angle of the facets touching the outline (issue 4).
+const OUTLINE_MIN_ANGLE_DEG: f64 = 25.0;
+
 #[test]
 fn graded_band_resolves_boundary_layer_sqrt_tr() {
     // The fluid boundary layer has width √(t R); edges at the outline on the fluid side must be
-    // at most √(t R)/3, and the facets touching the outline keep angles above 25°.
-    // Acceptance asks for > 25° at the outline. Measured: α = 1 gives 28.4°, 26.4°, 24.9° at
-    // t/R = 1e-3, 1e-4, 1e-5; α = 2.1 gives 27.6°, 25.2° at 1e-3, 1e-4. The test holds α = 2.1
-    // to 25° and α = 1 to the measured 24.5° (the 25° target is missed at α = 1, t/R = 1e-5).
-    for (alpha, ts, min_deg) in [
-        (1.0, &[1e-3, 1e-4, 1e-5][..], 24.5),
-        (2.1, &[1e-3, 1e-4][..], 25.0),
-    ] {
-        for &t in ts {
-            let spec = CompositeSpec::new(alpha, 0.04, 5000).with_boundary_layer(t);
-            let m = composite_vesicle(&spec).unwrap();
-            let s = &m.surface;
-            let bound = t.sqrt() / 3.0;
-            let mut worst_edge = 0.0f64;
-            let mut touching = vec![];
-            for (f, tri) in s.triangles().iter().enumerate() {
-                let on = |v: u32| s.vertex_classes()[v as usize] == VertexClass::Boundary;
-                if tri.iter().any(|&v| on(v)) {
-                    touching.push(f);
-                    if s.regions()[f] == Region::Fluid {
-                        for k in 0..3 {
-                            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                            if on(a) || on(b) {
-                                let l =
-                                    (s.positions()[a as usize] - s.positions()[b as usize]).norm();
-                                worst_edge = worst_edge.max(l);
-                            }
-                        }
-                    }
-                }
-            }
-            let min_angle = s.min_angle_of(touching.iter().copied()).to_degrees();
-            eprintln!(
-                "alpha {alpha} t/R {t:e}: {} facets, outline edge <= {worst_edge:.5} (bound {bound:.5}), min angle at outline {min_angle:.2} deg",
-                s.n_facets()
+    // at most √(t R)/3, and the facets touching the outline (both sides) keep angles above 25°,
+    // also at the notches of petaled outlines (radius of curvature 0.005 r0 at α = 3.5).
+    // Measured (examples/outline_angles.rs, target 5000): ≥ 30.3° over α ∈ {1, 1.4, 2.1, 2.8,
+    // 3.5}, φs ∈ {0.01, 0.02, 0.08, 0.2}, t/R ∈ {1e-3, 1e-4, 1e-5}; fluid edges ≤ 0.87 √(tR)/3.
+    // t/R = 1e-5 meshes are large (α = 3.5, φs = 0.01: 4.4e5 facets; φs = 0.2: 3.6e6), so only
+    // the smallest domains are built here.
+    let mut cases = vec![];
+    for alpha in [1.0, 1.4, 2.1, 2.8, 3.5] {
+        for phi_s in [0.01, 0.2] {
+            cases.push((alpha, phi_s, 1e-3));
+        }
+    }
+    for alpha in [1.0, 2.1, 3.5] {
+        for phi_s in [0.01, 0.08] {
+            cases.push((alpha, phi_s, 1e-4));
+        }
+    }
+    cases.push((1.0, 0.01, 1e-5));
+    cases.push((3.5, 0.01, 1e-5));
+    for (alpha, phi_s, t) in cases {
+        let spec = CompositeSpec::new(alpha, phi_s, 5000).with_boundary_layer(t);
+        let m = composite_vesicle(&spec).unwrap();
+        let (min_angle, worst_edge) = outline_facets(&m);
+        let bound = t.sqrt() / 3.0;
+        eprintln!(
+            "alpha {alpha} phi_s {phi_s} t/R {t:e}: {} facets, outline edge <= {worst_edge:.5} (bound {bound:.5}), min angle at outline {min_angle:.2} deg",
+            m.surface.n_facets()
+        );
+        assert!(worst_edge <= bound, "edge {worst_edge} > {bound}");
+        assert!(
+            min_angle > OUTLINE_MIN_ANGLE_DEG,
+            "alpha {alpha} phi_s {phi_s} t/R {t}: min angle at outline {min_angle}"
+        );
+        check_composite(&m, phi_s);
+    }
+}
+
+#[test]
+fn outline_facets_keep_25_degrees_at_default_spacing() {
+    // Without a boundary layer the outline spacing is min(h_bg/2, P/96), refined where eq M1
+    // curves (0.4 ρ) and in the narrow fluid creases between petals. Measured: ≥ 30.3°.
+    for alpha in [1.0, 1.4, 2.1, 2.8, 3.5] {
+        for phi_s in [0.01, 0.02, 0.08, 0.2] {
+            let m = composite_vesicle(&CompositeSpec::new(alpha, phi_s, 2000)).unwrap();
+            let (min_angle, _) = outline_facets(&m);
+            assert!(
+                min_angle > OUTLINE_MIN_ANGLE_DEG,
+                "alpha {alpha} phi_s {phi_s}: min angle at outline {min_angle}"
             );
-            assert!(worst_edge <= bound, "edge {worst_edge} > {bound}");
-            assert!(min_angle > min_deg, "min angle {min_angle}");
-            check_composite(&m, 0.04);
         }
     }
 }
@@ -198,6 +237,9 @@ proptest! {
         check_composite(&m, phi_s);
         // Stated bound on the minimum angle of the whole mesh (40 random specs: worst 14.9°).
         prop_assert!(m.surface.min_angle().to_degrees() > 12.0, "min angle {}", m.surface.min_angle().to_degrees());
+        // The facets touching the outline keep the acceptance bound of 25°.
+        let (at_outline, _) = outline_facets(&m);
+        prop_assert!(at_outline > OUTLINE_MIN_ANGLE_DEG, "min angle at outline {at_outline}");
     }
 }
 
