@@ -27,6 +27,11 @@ pub fn out_dir(args: &[String]) -> Result<PathBuf, XtaskError> {
 /// `cargo xtask work-precision`: writes `work_precision_tension.{md,csv,png,svg}`.
 pub fn work_precision(out: &Path) -> Result<(), XtaskError> {
     prepare_dir(out)?;
+    write_work_precision(out).map(|_| ())
+}
+
+/// Computes the tension work-precision report, writes its files into `out` and returns its markdown.
+pub fn write_work_precision(out: &Path) -> Result<String, XtaskError> {
     eprintln!("[work-precision] tension solvers over rtol 1e-3 .. 1e-12, twelve cases");
     let start = Instant::now();
     let report = work_precision_report(&WorkPrecisionConfig::default())
@@ -45,7 +50,7 @@ pub fn work_precision(out: &Path) -> Result<(), XtaskError> {
         out.display(),
         start.elapsed().as_secs_f64()
     );
-    Ok(())
+    Ok(report.to_markdown())
 }
 
 /// Error against wall time and against RHS evaluations, one line per (case, method), for the two cases with a
@@ -120,6 +125,20 @@ pub fn work_precision_plot(
 /// `cargo xtask compare-evolver`: writes `evolver_comparison.md`. Needs `evolver-nox-d`.
 pub fn compare_evolver(out: &Path) -> Result<(), XtaskError> {
     prepare_dir(out)?;
+    let table = evolver_table(out)?.ok_or_else(|| {
+        XtaskError::Compute(
+            "Surface Evolver (`evolver-nox-d`) is not installed: `apt-get install -y evolver-nox`, or set \
+             EVOLVER to its path"
+                .into(),
+        )
+    })?;
+    write_atomic(&out.join("evolver_comparison.md"), table.as_bytes())?;
+    eprintln!("wrote {}", out.join("evolver_comparison.md").display());
+    Ok(())
+}
+
+/// Runs the standard comparison with Surface Evolver; `None` when it is not installed.
+pub fn evolver_table(out: &Path) -> Result<Option<String>, XtaskError> {
     let work = out.join("evolver-work");
     std::fs::create_dir_all(&work).map_err(|e| XtaskError::Io {
         path: work.display().to_string(),
@@ -128,20 +147,12 @@ pub fn compare_evolver(out: &Path) -> Result<(), XtaskError> {
     eprintln!("[compare-evolver] icosphere and perturbed composite vesicle");
     let start = Instant::now();
     let table = elastic::evolver::standard_report(&work)
-        .map_err(|e| XtaskError::Compute(format!("Surface Evolver comparison: {e}")))?
-        .ok_or_else(|| {
-            XtaskError::Compute(
-                "Surface Evolver (`evolver-nox-d`) is not installed: `apt-get install -y evolver-nox`, or set \
-                 EVOLVER to its path"
-                    .into(),
-            )
-        })?;
-    let text = format!(
-        "# Energies and gradients: ours against Surface Evolver on identical meshes\n\n{table}\n\nRun time of \
-         the comparison: {:.2} s.\n",
-        start.elapsed().as_secs_f64()
-    );
-    write_atomic(&out.join("evolver_comparison.md"), text.as_bytes())?;
-    eprintln!("wrote {}", out.join("evolver_comparison.md").display());
-    Ok(())
+        .map_err(|e| XtaskError::Compute(format!("Surface Evolver comparison: {e}")))?;
+    Ok(table.map(|t| {
+        format!(
+            "# Energies and gradients: ours against Surface Evolver on identical meshes\n\n{t}\n\nRun time of the \
+             comparison: {:.2} s.\n",
+            start.elapsed().as_secs_f64()
+        )
+    }))
 }

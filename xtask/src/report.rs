@@ -94,6 +94,8 @@ impl Report {
             "- xtask {} (workspace version)",
             env!("CARGO_PKG_VERSION")
         );
+        let _ = writeln!(s, "- compiler: {}", env!("XTASK_RUSTC_VERSION"));
+        let _ = writeln!(s, "- libraries: {}", env!("XTASK_DEPENDENCY_VERSIONS"));
         let _ = writeln!(
             s,
             "- target: {} / {}",

@@ -13,7 +13,15 @@ use crate::{
 };
 
 /// Every figure this command can produce.
-pub const FIGURES: &[&str] = &["fig1b", "fig1c", "fig5", "fig2", "figS5"];
+pub const FIGURES: &[&str] = &[
+    "fig1b",
+    "fig1c",
+    "fig5",
+    "fig2",
+    "figS5",
+    "work-precision",
+    "evolver",
+];
 
 /// Command-line options.
 #[derive(Debug, Clone)]
@@ -107,6 +115,36 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
         eprintln!("[figS5] composite-vesicle meshes");
         mesh_figures::fig_s5(opts, &mut report)?;
         report.timing("figS5: composite meshes", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("work-precision") {
+        let t = Instant::now();
+        let md = crate::peers::write_work_precision(&opts.out)?;
+        report.section(
+            "Work-precision of the tension solvers",
+            md.replace("\n## ", "\n### ").replace("\n# ", "\n### "),
+        );
+        report.timing("work-precision: tension solvers", t.elapsed().as_secs_f64());
+    }
+    if opts.wants("evolver") {
+        let t = Instant::now();
+        match crate::peers::evolver_table(&opts.out)? {
+            Some(table) => {
+                write_atomic(&opts.out.join("evolver_comparison.md"), table.as_bytes())?;
+                report.section(
+                    "Surface Evolver comparison",
+                    table.replacen("# ", "### ", 1),
+                );
+            }
+            None => {
+                eprintln!("[evolver] Surface Evolver is not installed: comparison skipped");
+                report.section(
+                    "Surface Evolver comparison",
+                    "Skipped: `evolver-nox-d` is not installed (`apt-get install -y evolver-nox`)."
+                        .into(),
+                );
+            }
+        }
+        report.timing("evolver: cross-check", t.elapsed().as_secs_f64());
     }
     report.timing("total", start.elapsed().as_secs_f64());
     write_atomic(&opts.out.join("REPORT.md"), report.render().as_bytes())?;
