@@ -14,6 +14,30 @@ fn build(c: &mut Criterion) {
     });
 }
 
+fn build_boundary_layer_1e5(c: &mut Criterion) {
+    // The thinnest boundary layer of the acceptance range, t/R = 1e-5, on a petaled flower:
+    // the graded band dominates the facet count.
+    let spec = CompositeSpec::new(3.5, 0.02, 5_000).with_boundary_layer(1e-5);
+    let m = composite_vesicle(&spec).unwrap();
+    eprintln!(
+        "composite mesh alpha 3.5, phi_s 0.02, t/R 1e-5: {} facets, min angle at outline {:.2} deg",
+        m.surface.n_facets(),
+        m.surface
+            .min_angle_of((0..m.surface.n_facets()).filter(|&f| {
+                m.surface.triangles()[f]
+                    .iter()
+                    .any(|&v| m.surface.vertex_classes()[v as usize] == mesh::VertexClass::Boundary)
+            }))
+            .to_degrees()
+    );
+    let mut g = c.benchmark_group("composite_boundary_layer");
+    g.sample_size(10);
+    g.bench_function("alpha_3p5_phi_0p02_t_1e-5", |b| {
+        b.iter(|| composite_vesicle(black_box(&spec)).unwrap())
+    });
+    g.finish();
+}
+
 fn geometry_pass(c: &mut Criterion) {
     let m = composite_vesicle(&CompositeSpec::new(2.1, 0.04, 5_000)).unwrap();
     let s = &m.surface;
@@ -38,5 +62,5 @@ fn geometry_pass(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, build, geometry_pass);
+criterion_group!(benches, build, build_boundary_layer_1e5, geometry_pass);
 criterion_main!(benches);

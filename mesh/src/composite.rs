@@ -7,9 +7,18 @@
 //!    shallower spherical cap over the same rim, so that the disk is large enough. The analytic
 //!    total area is 4π (R = 1), and after meshing every position is rescaled so that the
 //!    *discrete* total area is exactly 4π R² with R = 1.
-//! 2. *Boundary band*: the edge-length target is `h(d) = min(h_bg, h0 + γ d)` with `d` the
+//! 2. *Boundary band*: the outline is sampled at `h0`, finer where eq M1 curves (edges at
+//!    most 0.4 ρ, ρ the radius of curvature, so each edge turns by at most 0.4 rad) and in the
+//!    narrow fluid crease between two petals (the crease is 2d wide at distance d from the
+//!    notch's mirror line), graded along the outline by at most 25 % per edge. The band's
+//!    first row is laid out explicitly on both sides: an offset chain through the apexes of
+//!    equilateral triangles on the outline edges, ending on the mirror lines in isosceles right
+//!    triangles on the end edges; the chains are constraint edges, so every facet touching the
+//!    outline is one of these (measured minimum angle ≥ 30° for α ∈ [1, 3.5], φs ∈ [0.01, 0.2]).
+//!    Beyond it the edge-length target is `h(d) = min(h_bg, h0 + γ d)` with `d` the
 //!    distance to the outline, so the edges grow geometrically (by `1 + γ` per layer) from `h0`
-//!    at the outline to the background length `h_bg` set by the target facet count. With
+//!    at the outline to the background length `h_bg` set by the target facet count (around
+//!    samples finer than `h0` the size first grows back to `h0` at rate max(γ, 0.5)). With
 //!    [`CompositeSpec::with_boundary_layer`], `h0 = 0.6 √(t R)/3` resolves the fluid boundary
 //!    layer of width √(t R) into which the solid expels its Gaussian curvature.
 //! 3. *Solid perimeter*: the outline vertices lie exactly on eq M1 (`r0` fixed so the discrete
@@ -72,7 +81,9 @@ impl CompositeSpec {
     }
 
     /// Resolves the fluid boundary layer of width √(t R) for a dimensionless thickness
-    /// `t/R = √(B/Y)/R`: edge length at the outline `0.6 √(t/R)/3`, so that the fluid edges leaving the outline also stay below √(tR)/3.
+    /// `t/R = √(B/Y)/R`: edge length at the outline `0.6 √(t/R)/3`, so that the fluid edges
+    /// leaving the outline (at most √2 times the outline edge, at the mirror lines) also stay
+    /// below √(tR)/3.
     pub fn with_boundary_layer(self, t_over_r: f64) -> Self {
         self.with_outline_edge(0.6 * t_over_r.max(0.0).sqrt() / 3.0)
     }

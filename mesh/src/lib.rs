@@ -36,10 +36,13 @@
 //! - Surface Evolver's `h = ½ F·N/N·N` normalises by the barycentric area; on icospheres its
 //!   area-weighted mean and `Σ h² A/3` converge at O(h²), but its pointwise maximum error stays
 //!   ≈ 0.146/R at the 12 valence-5 vertices. The cotangent form converges pointwise at O(h²).
-//! - The outline is sampled uniformly at `h0`; the notches of strongly petaled outlines
-//!   (radius of curvature 0.005 r0 at α = 3.5) are not resolved, and facets touching the
-//!   outline there reach ≈ 17-20° (25°+ for α ≤ 2.1 with the boundary-layer band, except
-//!   24.9° at α = 1, t/R = 1e-5). The whole mesh stays above 12° (property test).
+//! - The facets touching the outline keep a minimum angle ≥ 30.2° (tests assert 25°) for
+//!   α ∈ [1, 3.5], φs ∈ [0.01, 0.2], default spacing and t/R = 1e-3 … 1e-5; the whole mesh
+//!   stays above 12° (property-test bound; 16.9° worst on the `facet_counts` grid).
+//!   Resolving the notches of petaled outlines (radius of curvature 0.005 r0 at α = 3.5) and
+//!   the creases between petals costs facets: at α = 3.5 a mesh has at least ≈ 1.1·10⁴
+//!   facets whatever the target (≈ 1.9·10⁴ at target 5000; α = 2.1: 0.7·10⁴ and 1.4·10⁴),
+//!   and t/R = 1e-5 meshes reach 10⁵-10⁶ facets (3.6·10⁶ at α = 3.5, φs = 0.2).
 
 pub mod composite;
 pub mod error;
