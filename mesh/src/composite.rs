@@ -263,6 +263,13 @@ fn graded_size(p: [f64; 2], samples: &[([f64; 2], f64)], gamma: f64, h0: f64) ->
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Spacing of the flat top's mirror-line vertices relative to the size field. The mirror-line
+/// edges are constraint edges that the angle refinement may not split; sampled at the full
+/// size, interior triangles next to them keep circumcenters inside their diametral circles
+/// and stay skinny (measured 10.8° at α 2.77, φs 0.195; 14.5° worst over 80 random specs at
+/// 0.7).
+const MIRROR_SPACING: f64 = 0.7;
+
 /// Growth rate of the size field away from outline samples finer than the band spacing.
 const FAST_GRADING: f64 = 0.5;
 
@@ -458,7 +465,7 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
                          flag: u8| {
             let us = planar::sample_by_size(&|_| to - from, &|u| {
                 let s = from + u * (to - from);
-                size_top([s * dir[0], s * dir[1]])
+                MIRROR_SPACING * size_top([s * dir[0], s * dir[1]])
             });
             for &u in &us[1..us.len() - 1] {
                 let s = from + u * (to - from);

@@ -235,7 +235,7 @@ proptest! {
     fn random_composite_meshes_are_valid(alpha in 1.0f64..3.5, phi_s in 0.01f64..0.2, target in 1000usize..30000) {
         let m = composite_vesicle(&CompositeSpec::new(alpha, phi_s, target)).unwrap();
         check_composite(&m, phi_s);
-        // Stated bound on the minimum angle of the whole mesh (40 random specs: worst 14.9°).
+        // Stated bound on the minimum angle of the whole mesh (80 random specs: worst 14.5°).
         prop_assert!(m.surface.min_angle().to_degrees() > 12.0, "min angle {}", m.surface.min_angle().to_degrees());
         // The facets touching the outline keep the acceptance bound of 25°.
         let (at_outline, _) = outline_facets(&m);
