@@ -38,7 +38,7 @@
 //!   ≈ 0.146/R at the 12 valence-5 vertices. The cotangent form converges pointwise at O(h²).
 //! - The facets touching the outline keep a minimum angle ≥ 30.2° (tests assert 25°) for
 //!   α ∈ [1, 3.5], φs ∈ [0.01, 0.2], default spacing and t/R = 1e-3 … 1e-5; the whole mesh
-//!   stays above 12° (property-test bound; 16.9° worst on the `facet_counts` grid).
+//!   stays above 12° (property-test bound; 14.5° worst over 80 random specs).
 //!   Resolving the notches of petaled outlines (radius of curvature 0.005 r0 at α = 3.5) and
 //!   the creases between petals costs facets: at α = 3.5 a mesh has at least ≈ 1.1·10⁴
 //!   facets whatever the target (≈ 1.9·10⁴ at target 5000; α = 2.1: 0.7·10⁴ and 1.4·10⁴),
