@@ -42,7 +42,7 @@
 //!   Resolving the notches of petaled outlines (radius of curvature 0.005 r0 at α = 3.5) and
 //!   the creases between petals costs facets: at α = 3.5 a mesh has at least ≈ 1.1·10⁴
 //!   facets whatever the target (≈ 1.9·10⁴ at target 5000; α = 2.1: 0.7·10⁴ and 1.4·10⁴),
-//!   and t/R = 1e-5 meshes reach 10⁵-10⁶ facets (3.6·10⁶ at α = 3.5, φs = 0.2).
+//!   and t/R = 1e-5 meshes reach 10⁵-10⁶ facets (3.5·10⁶ at α = 3.5, φs = 0.2).
 
 pub mod composite;
 pub mod error;

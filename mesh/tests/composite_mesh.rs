@@ -125,7 +125,7 @@ fn graded_band_resolves_boundary_layer_sqrt_tr() {
     // also at the notches of petaled outlines (radius of curvature 0.005 r0 at α = 3.5).
     // Measured (examples/outline_angles.rs, target 5000): ≥ 30.3° over α ∈ {1, 1.4, 2.1, 2.8,
     // 3.5}, φs ∈ {0.01, 0.02, 0.08, 0.2}, t/R ∈ {1e-3, 1e-4, 1e-5}; fluid edges ≤ 0.87 √(tR)/3.
-    // t/R = 1e-5 meshes are large (α = 3.5, φs = 0.01: 4.4e5 facets; φs = 0.2: 3.6e6), so only
+    // t/R = 1e-5 meshes are large (α = 3.5, φs = 0.01: 4.2e5 facets; φs = 0.2: 3.5e6), so only
     // the smallest domains are built here.
     let mut cases = vec![];
     for alpha in [1.0, 1.4, 2.1, 2.8, 3.5] {
