@@ -93,7 +93,14 @@ fn composite_mesh_gradients_and_hessians_exact() {
         ..Parameters::default()
     };
     let m = Model::from_composite(&c, &p).unwrap();
-    let x = perturbed(&flat(&c.surface), 0.1 * c.outline_edge, 21);
+    // A tenth of the shortest edge (the outline spacing is refined at the notches, below the
+    // nominal outline edge): strained, never folded.
+    let shortest = c
+        .surface
+        .edge_lengths()
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    let x = perturbed(&flat(&c.surface), 0.1 * shortest, 21);
     check_all(&m, &x, 21);
 }
 
@@ -108,7 +115,8 @@ fn polygonal_line_energy_converges_to_exact_perimeter() {
         .unwrap()
         .perimeter();
     let mut errs = Vec::new();
-    for k in [40.0, 80.0, 160.0] {
+    // (The notches are resolved by curvature whatever h0 is, so start where h0 sets the spacing.)
+    for k in [80.0, 160.0, 320.0] {
         let spec = mesh::CompositeSpec::new(alpha, 0.04, 2000).with_outline_edge(p_exact / k);
         let c = mesh::composite_vesicle(&spec).unwrap();
         let m = Model::from_composite(
@@ -127,7 +135,7 @@ fn polygonal_line_energy_converges_to_exact_perimeter() {
         );
         errs.push((exact - polygon) / exact);
     }
-    println!("relative perimeter deficits at h0 = P/40, P/80, P/160: {errs:?}");
+    println!("relative perimeter deficits at h0 = P/80, P/160, P/320: {errs:?}");
     assert!(
         errs[0] > errs[1] && errs[1] > errs[2] && errs[2] < 5e-3,
         "errors {errs:?}"
