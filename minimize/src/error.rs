@@ -86,6 +86,25 @@ pub enum MinimizeError {
         /// Last accepted state.
         last: Box<State>,
     },
+    /// The composite mesh could not be built (from `mesh`).
+    #[error("mesh: {reason}")]
+    Mesh {
+        /// `mesh`'s message.
+        reason: String,
+    },
+    /// A continuation stage (volume ramp or stiffness ramp) could not advance even
+    /// with its smallest allowed increment.
+    #[error("{stage} continuation stuck at {reached} (next {attempted}): {source}")]
+    ContinuationFailed {
+        /// `"reduced volume"` or `"Young modulus"`.
+        stage: &'static str,
+        /// The last value reached with a converged state.
+        reached: f64,
+        /// The value whose run failed with the smallest increment.
+        attempted: f64,
+        /// Why that run failed (keeps its last state).
+        source: Box<MinimizeError>,
+    },
 }
 
 impl MinimizeError {
@@ -97,7 +116,8 @@ impl MinimizeError {
             | Self::Factorization { last, .. }
             | Self::Tangled { last, .. }
             | Self::NotConverged { last, .. } => Some(last),
-            Self::InvalidInput { .. } | Self::BadFunction { .. } => None,
+            Self::ContinuationFailed { source, .. } => source.last_state(),
+            Self::InvalidInput { .. } | Self::BadFunction { .. } | Self::Mesh { .. } => None,
         }
     }
 }

@@ -50,6 +50,7 @@ mod jiggle;
 mod kkt;
 mod pattern;
 mod problem;
+mod protocol;
 mod solver;
 pub mod vesicle;
 
@@ -60,6 +61,7 @@ pub use gauge::{rigid_body_constraints, rigid_body_gauge, rigid_body_modes};
 pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};
+pub use protocol::{relax_composite, Progress, Protocol, Relaxation, Stage, StageRecord};
 pub use solver::{Counts, IterationRecord, Minimizer, Outcome, Settings, State, StepKind};
 pub use vesicle::{
     ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,

@@ -1,0 +1,151 @@
+//! Per-iteration diagnosis of a small composite vesicle (issue 6, step 1).
+//!
+//! `cargo run --release -p minimize --example diagnose_composite -- [alpha] [phi_s] [facets] [dv] [young]`
+
+use minimize::{Minimizer, Settings, StepMode, VesicleProblem};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let get = |i: usize, d: f64| args.get(i).map_or(Ok(d), |s| s.parse::<f64>());
+    let alpha = get(1, 1.0)?;
+    let phi_s = get(2, 0.08)?;
+    let facets = get(3, 600.0)? as usize;
+    let dv = get(4, 0.02)?;
+    let young = get(5, 1e2)?;
+    let spec = mesh::CompositeSpec::new(alpha, phi_s, facets);
+    let composite = mesh::composite_vesicle(&spec)?;
+    let surface = &composite.surface;
+    let params = elastic::Parameters {
+        young_modulus: young,
+        ..elastic::Parameters::default()
+    };
+    let v0 = surface.reduced_volume();
+    let mut v = VesicleProblem::with_step_mode(
+        surface,
+        &composite.reference_positions,
+        &params,
+        v0,
+        StepMode::NormalFluid,
+    )?;
+    let x = v.initial_coordinates();
+    println!(
+        "facets {} vertices {} v0 {v0:.4} start {:?}",
+        surface.n_facets(),
+        surface.n_vertices(),
+        v.report(&x)?
+    );
+    let mut solver = Minimizer::new(&v.problem, Settings::default())?;
+    v.set_reduced_volume((v0 + dv).min(1.0))?;
+    let mut obs = |r: &minimize::IterationRecord| {
+        println!(
+            "{:4} E {:.10} N {:.2e} s {:.2e} a {:.2e} g {:.2e} c {:.1e} sh {:.2e} f {} cg {} neg {} {:?}",
+            r.iteration,
+            r.energy / (8.0 * std::f64::consts::PI),
+            r.newton_step,
+            r.step,
+            r.alpha,
+            r.gradient,
+            r.constraint_residual,
+            r.shift,
+            r.factorizations,
+            r.cg_iterations,
+            r.negative_curvature,
+            r.kind
+        )
+    };
+    match solver.minimize_with(&v.problem, &x, &mut obs) {
+        Ok(out) => println!(
+            "converged {} its {:.2}s lowest {:?} {:?}",
+            out.iterations,
+            out.seconds,
+            out.lowest_eigenvalue,
+            v.report(&out.state.x)?
+        ),
+        Err(e) => {
+            println!("failed: {e}");
+            if let Some(st) = e.last_state() {
+                quality(surface, &st.x);
+                gradients(&v.problem, surface, &st.x, &st.multipliers);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Prints the worst facets (smallest angle) with their vertex classes.
+fn quality(surface: &mesh::Surface, x: &[f64]) {
+    let p = |v: u32| {
+        nalgebra::Vector3::new(
+            x[3 * v as usize],
+            x[3 * v as usize + 1],
+            x[3 * v as usize + 2],
+        )
+    };
+    let q = |v: u32| surface.positions()[v as usize];
+    let mut worst: Vec<(f64, f64, usize)> = surface
+        .triangles()
+        .iter()
+        .enumerate()
+        .map(|(f, t)| {
+            let ang = |pts: [nalgebra::Vector3<f64>; 3]| {
+                (0..3)
+                    .map(|i| {
+                        let a = pts[(i + 1) % 3] - pts[i];
+                        let b = pts[(i + 2) % 3] - pts[i];
+                        a.angle(&b).to_degrees()
+                    })
+                    .fold(180.0, f64::min)
+            };
+            (
+                ang([p(t[0]), p(t[1]), p(t[2])]),
+                ang([q(t[0]), q(t[1]), q(t[2])]),
+                f,
+            )
+        })
+        .collect();
+    worst.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+    for (a, a0, f) in worst.iter().take(8) {
+        let t = surface.triangles()[*f];
+        let cls: Vec<_> = t
+            .iter()
+            .map(|v| surface.vertex_classes()[*v as usize])
+            .collect();
+        println!(
+            "facet {f}: min angle {a:.2} (initial {a0:.2}) {cls:?} {:?}",
+            p(t[0])
+        );
+    }
+}
+
+/// Largest per-vertex gradient of every term and constraint, and of the Lagrangian.
+fn gradients(p: &minimize::Problem, surface: &mesh::Surface, x: &[f64], nu: &[f64]) {
+    let n = x.len();
+    let mut total = vec![0.0; n];
+    let mut g = vec![0.0; n];
+    let report = |name: &str, g: &[f64]| {
+        let (i, m) = g.iter().enumerate().fold((0, 0.0f64), |(bi, bm), (i, v)| {
+            if v.abs() > bm {
+                (i, v.abs())
+            } else {
+                (bi, bm)
+            }
+        });
+        println!(
+            "{name}: max |g| {m:.3e} at vertex {} {:?}",
+            i / 3,
+            surface.vertex_classes()[i / 3]
+        );
+    };
+    for t in p.terms() {
+        t.function.gradient(x, &mut g);
+        g.iter_mut().for_each(|v| *v *= t.weight);
+        report(&t.name, &g);
+        total.iter_mut().zip(&g).for_each(|(a, b)| *a += b);
+    }
+    for (c, nu) in p.constraints().iter().zip(nu) {
+        c.function.gradient(x, &mut g);
+        println!("  nu {} = {nu:.3e}", c.name);
+        total.iter_mut().zip(&g).for_each(|(a, b)| *a += nu * b);
+    }
+    report("lagrangian", &total);
+}

@@ -1,0 +1,500 @@
+//! The whole relaxation protocol of a composite vesicle (SI section 4, step 5):
+//! build the mesh, ramp the reduced volume at a moderate stiffness, ramp the
+//! stiffness Y = B/t² up to the target by factors of √10, and converge the final
+//! state to the paper's 10⁻⁹ step with the saddle check.
+//!
+//! Why this order (measured on `CompositeSpec::new(1.0, 0.08, 600)`, 3264 facets,
+//! initial v̄ = 0.77 because the solid starts flat):
+//! - at Y = 10² the strain cannot hold the solid triangles against the star_perp
+//!   bending energy, which decreases by collapsing them (min angle → 0°, projected
+//!   gradient → 10⁸): no convergence. At Y = 10⁴ the same step converges in 44
+//!   Newton iterations. So the ramp starts at [`Protocol::initial_young_modulus`]
+//!   (10⁴, or the target if smaller);
+//! - jumping straight to Y = 10⁶ with a large volume change collapses fluid facets
+//!   (normal-only fluid steps carry the mesh a long way without tangential
+//!   re-spacing). So v̄ moves in adaptive steps (halved on failure, grown after an
+//!   easy success), each warm-started from the last converged state after a
+//!   tangential re-averaging of the fluid ([`VesicleProblem::tangential_average`]);
+//! - Y then grows by [`Protocol::young_factor`] per stage at the target v̄, also
+//!   adaptively (the factor's logarithm is halved on failure).
+//!
+//! Intermediate stages use loose tolerances ([`Protocol::stage_settings`]); the last
+//! run uses the caller's [`Settings`] (10⁻⁹ step, saddle check).
+
+use std::time::Instant;
+
+use mesh::{CompositeMesh, CompositeSpec};
+
+use crate::error::MinimizeError;
+use crate::solver::{IterationRecord, Minimizer, Outcome, Settings};
+use crate::vesicle::{StepMode, VesicleProblem, VesicleReport};
+
+/// Which continuation a stage belongs to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stage {
+    /// Volume ramp at the initial stiffness, to this reduced volume.
+    ReducedVolume(f64),
+    /// Stiffness ramp at the target reduced volume, to this Young modulus.
+    YoungModulus(f64),
+    /// The final run at the target Y and v̄ with the caller's settings.
+    Final,
+}
+
+/// One finished (or failed and retried) stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageRecord {
+    /// The stage.
+    pub stage: Stage,
+    /// Whether it converged (a failed stage is retried with a smaller increment).
+    pub converged: bool,
+    /// Iterations of this stage.
+    pub iterations: usize,
+    /// Wall time of this stage.
+    pub seconds: f64,
+    /// Energy / (8πB) at its end (the last accepted state if it failed).
+    pub energy_over_8pi_b: f64,
+}
+
+/// What the observer is told.
+#[derive(Debug, Clone, Copy)]
+pub enum Progress<'a> {
+    /// An iteration inside a stage.
+    Iteration(Stage, &'a IterationRecord),
+    /// A stage ended.
+    Stage(&'a StageRecord),
+}
+
+/// The relaxation protocol for one composite vesicle.
+#[derive(Debug, Clone)]
+pub struct Protocol {
+    /// The mesh to build (outline α, solid fraction φs, facets).
+    pub spec: CompositeSpec,
+    /// Reduced thickness t/R; Y = B/t² with B = R = 1 (paper: 10⁻⁴).
+    pub thickness_over_radius: f64,
+    /// Poisson ratio ν of the solid (paper: 0.4).
+    pub poisson_ratio: f64,
+    /// Target reduced volume v̄.
+    pub reduced_volume: f64,
+    /// Settings of the final run (the paper's 10⁻⁹ step by default).
+    pub settings: Settings,
+    /// Young modulus of the volume ramp (capped at the target); default 10⁴.
+    pub initial_young_modulus: f64,
+    /// Stiffness growth per stage; default √10.
+    pub young_factor: f64,
+    /// First v̄ increment of the volume ramp; default 0.02.
+    pub volume_step: f64,
+    /// Smallest v̄ increment before giving up; default 10⁻⁴.
+    pub min_volume_step: f64,
+    /// Largest v̄ increment; default 0.05.
+    pub max_volume_step: f64,
+    /// Fraction of tangential re-averaging of the fluid before each stage; default 0.5.
+    pub averaging: f64,
+    /// Settings of the intermediate stages (loose step, no saddle check; its
+    /// `max_iterations` is the budget of one round).
+    pub stage_settings: Settings,
+    /// Rounds (re-average, restart) per stage before the increment is halved; default 5.
+    pub rounds: usize,
+}
+
+impl Protocol {
+    /// The protocol with the defaults above for `spec`, t/R, ν and target v̄.
+    pub fn new(
+        spec: CompositeSpec,
+        thickness_over_radius: f64,
+        poisson_ratio: f64,
+        reduced_volume: f64,
+    ) -> Self {
+        Self {
+            spec,
+            thickness_over_radius,
+            poisson_ratio,
+            reduced_volume,
+            settings: Settings::default(),
+            initial_young_modulus: 1e4,
+            young_factor: 10f64.sqrt(),
+            volume_step: 0.02,
+            min_volume_step: 1e-4,
+            max_volume_step: 0.05,
+            averaging: 0.5,
+            stage_settings: Settings {
+                step_tolerance: 1e-6,
+                gradient_tolerance: 1e-4,
+                constraint_tolerance: 1e-12,
+                saddle_check: false,
+                max_iterations: 40,
+                ..Settings::default()
+            },
+            rounds: 5,
+        }
+    }
+
+    fn validate(&self) -> Result<(), MinimizeError> {
+        let checks: [(&'static str, f64, bool, &'static str); 8] = [
+            (
+                "thickness_over_radius",
+                self.thickness_over_radius,
+                self.thickness_over_radius > 0.0 && self.thickness_over_radius.is_finite(),
+                "finite and > 0",
+            ),
+            (
+                "poisson_ratio",
+                self.poisson_ratio,
+                self.poisson_ratio > -1.0 && self.poisson_ratio < 1.0,
+                "in (-1, 1)",
+            ),
+            (
+                "reduced_volume",
+                self.reduced_volume,
+                self.reduced_volume > 0.0 && self.reduced_volume <= 1.0,
+                "in (0, 1]",
+            ),
+            (
+                "initial_young_modulus",
+                self.initial_young_modulus,
+                self.initial_young_modulus > 0.0 && self.initial_young_modulus.is_finite(),
+                "finite and > 0",
+            ),
+            (
+                "young_factor",
+                self.young_factor,
+                self.young_factor > 1.0 && self.young_factor.is_finite(),
+                "finite and > 1",
+            ),
+            (
+                "volume_step",
+                self.volume_step,
+                self.volume_step >= self.min_volume_step
+                    && self.volume_step <= self.max_volume_step,
+                "in [min_volume_step, max_volume_step]",
+            ),
+            (
+                "min_volume_step",
+                self.min_volume_step,
+                self.min_volume_step > 0.0,
+                "> 0",
+            ),
+            (
+                "averaging",
+                self.averaging,
+                (0.0..=1.0).contains(&self.averaging),
+                "in [0, 1]",
+            ),
+        ];
+        for (field, value, ok, expected) in checks {
+            if !ok {
+                return Err(MinimizeError::InvalidInput {
+                    field,
+                    value: value.to_string(),
+                    expected,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The relaxed vesicle.
+#[derive(Debug)]
+pub struct Relaxation {
+    /// The mesh (topology, flat reference of the solid, outline).
+    pub mesh: CompositeMesh,
+    /// The problem at the current Y and v̄ (for reports, saddle checks, jiggles).
+    pub problem: VesicleProblem,
+    /// The final run's outcome (converged state, lowest eigenvalue, history).
+    pub outcome: Outcome,
+    /// Energies and geometry of the converged state.
+    pub report: VesicleReport,
+    /// The Young modulus of the converged state.
+    pub young_modulus: f64,
+    /// Every stage, in order.
+    pub stages: Vec<StageRecord>,
+    /// Iterations over all stages.
+    pub iterations: usize,
+    /// Wall time over all stages (mesh included).
+    pub seconds: f64,
+    solver: Minimizer,
+}
+
+/// Continuation state shared by the stages.
+struct Continuation<'a> {
+    protocol: &'a Protocol,
+    problem: &'a mut VesicleProblem,
+    solver: &'a mut Minimizer,
+    x: Vec<f64>,
+    stages: Vec<StageRecord>,
+    iterations: usize,
+}
+
+impl Continuation<'_> {
+    /// One stage: set the value, warm start from `x` (re-averaged), keep x on success.
+    ///
+    /// A stage that does not converge within the round budget is re-averaged
+    /// tangentially and restarted from its last state (Surface Evolver's `g n; V`
+    /// cycle): this undoes the slow fluid-facet distortion that normal-only steps
+    /// cannot repair.
+    fn stage(
+        &mut self,
+        stage: Stage,
+        observer: &mut dyn FnMut(Progress),
+    ) -> Result<Outcome, MinimizeError> {
+        match stage {
+            Stage::ReducedVolume(v) => self.problem.set_reduced_volume(v)?,
+            Stage::YoungModulus(y) => self.problem.set_young_modulus(y)?,
+            Stage::Final => {}
+        }
+        let t = Instant::now();
+        let (rounds, averaging) = match stage {
+            Stage::Final => (1, 0.0),
+            _ => (self.protocol.rounds.max(1), self.protocol.averaging),
+        };
+        let mut x0 = self.x.clone();
+        let mut its = 0;
+        let mut round = 0;
+        let result = loop {
+            if averaging > 0.0 {
+                self.problem.tangential_average(&mut x0, averaging);
+            }
+            let result = self
+                .solver
+                .minimize_with(&self.problem.problem, &x0, &mut |r| {
+                    observer(Progress::Iteration(stage, r))
+                });
+            round += 1;
+            match &result {
+                Ok(out) => {
+                    its += out.iterations;
+                    break result;
+                }
+                Err(e) => {
+                    let Some(last) = e.last_state() else {
+                        break result;
+                    };
+                    its += last.iteration;
+                    if round >= rounds || !matches!(e, MinimizeError::NotConverged { .. }) {
+                        break result;
+                    }
+                    x0.clone_from(&last.x);
+                }
+            }
+        };
+        let energy = match &result {
+            Ok(out) => out.state.energy,
+            Err(e) => e.last_state().map_or(f64::NAN, |s| s.energy),
+        };
+        self.iterations += its;
+        let rec = StageRecord {
+            stage,
+            converged: result.is_ok(),
+            iterations: its,
+            seconds: t.elapsed().as_secs_f64(),
+            energy_over_8pi_b: energy / (8.0 * std::f64::consts::PI),
+        };
+        observer(Progress::Stage(&rec));
+        self.stages.push(rec);
+        if let Ok(out) = &result {
+            self.x.clone_from(&out.state.x);
+        }
+        result
+    }
+
+    /// Adaptive ramp of v̄ from `from` to the protocol's target.
+    fn ramp_volume(
+        &mut self,
+        from: f64,
+        observer: &mut dyn FnMut(Progress),
+    ) -> Result<(), MinimizeError> {
+        let target = self.protocol.reduced_volume;
+        let mut reached = from;
+        let mut dv = self.protocol.volume_step;
+        while (reached - target).abs() > 1e-12 {
+            let next = if target > reached {
+                (reached + dv).min(target)
+            } else {
+                (reached - dv).max(target)
+            };
+            match self.stage(Stage::ReducedVolume(next), observer) {
+                Ok(out) => {
+                    reached = next;
+                    if out.iterations <= 20 {
+                        dv = (dv * 1.5).min(self.protocol.max_volume_step);
+                    }
+                }
+                Err(e) => {
+                    dv *= 0.5;
+                    if dv < self.protocol.min_volume_step {
+                        return Err(MinimizeError::ContinuationFailed {
+                            stage: "reduced volume",
+                            reached,
+                            attempted: next,
+                            source: Box::new(e),
+                        });
+                    }
+                }
+            }
+        }
+        self.problem.set_reduced_volume(target)
+    }
+
+    /// Adaptive ramp of Y from `from` to `to` in log-steps of ln(young_factor),
+    /// halved on failure and grown by 1.5 after a success.
+    fn ramp_young(
+        &mut self,
+        from: f64,
+        to: f64,
+        observer: &mut dyn FnMut(Progress),
+    ) -> Result<(), MinimizeError> {
+        let full = self.protocol.young_factor.ln();
+        let mut y = from;
+        let mut log_step = full;
+        while y < to * (1.0 - 1e-12) {
+            let next = (y * log_step.exp()).min(to);
+            match self.stage(Stage::YoungModulus(next), observer) {
+                Ok(_) => {
+                    y = next;
+                    log_step = (log_step * 1.5).min(full);
+                }
+                Err(e) => {
+                    log_step *= 0.5;
+                    if log_step < full / 64.0 {
+                        return Err(MinimizeError::ContinuationFailed {
+                            stage: "Young modulus",
+                            reached: y,
+                            attempted: next,
+                            source: Box::new(e),
+                        });
+                    }
+                }
+            }
+        }
+        self.problem.set_young_modulus(to)
+    }
+
+    /// The final run with the caller's settings (saddle check, 10⁻⁹ step).
+    fn finish(&mut self, observer: &mut dyn FnMut(Progress)) -> Result<Outcome, MinimizeError> {
+        let stage_settings = self.solver.settings().clone();
+        self.solver.set_settings(self.protocol.settings.clone())?;
+        let out = self.stage(Stage::Final, observer);
+        self.solver.set_settings(stage_settings)?;
+        out
+    }
+}
+
+fn young_of(thickness_over_radius: f64) -> Result<f64, MinimizeError> {
+    elastic::young_from_thickness(1.0, 1.0, thickness_over_radius).map_err(|e| {
+        MinimizeError::InvalidInput {
+            field: "thickness_over_radius",
+            value: format!("{thickness_over_radius} ({e})"),
+            expected: "finite and > 0",
+        }
+    })
+}
+
+/// Runs [`Protocol`]: mesh, volume ramp, stiffness ramp, final converged run.
+///
+/// ```no_run
+/// use minimize::{relax_composite, Progress, Protocol};
+/// let protocol = Protocol::new(mesh::CompositeSpec::new(1.0, 0.08, 600), 1e-3, 0.4, 0.79);
+/// let r = relax_composite(&protocol, &mut |p| {
+///     if let Progress::Stage(s) = p {
+///         println!("{s:?}");
+///     }
+/// })
+/// .unwrap();
+/// assert!(r.outcome.state.step < 1e-9);
+/// ```
+pub fn relax_composite(
+    protocol: &Protocol,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<Relaxation, MinimizeError> {
+    protocol.validate()?;
+    let start = Instant::now();
+    let young = young_of(protocol.thickness_over_radius)?;
+    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
+        reason: e.to_string(),
+    })?;
+    let y0 = protocol.initial_young_modulus.min(young);
+    let params = elastic::Parameters {
+        young_modulus: y0,
+        poisson_ratio: protocol.poisson_ratio,
+        ..elastic::Parameters::default()
+    };
+    let v0 = mesh.surface.reduced_volume();
+    let mut problem = VesicleProblem::with_step_mode(
+        &mesh.surface,
+        &mesh.reference_positions,
+        &params,
+        v0.min(1.0),
+        StepMode::NormalFluid,
+    )?;
+    let mut solver = Minimizer::new(&problem.problem, protocol.stage_settings.clone())?;
+    let x = problem.initial_coordinates();
+    let mut c = Continuation {
+        protocol,
+        problem: &mut problem,
+        solver: &mut solver,
+        x,
+        stages: Vec::new(),
+        iterations: 0,
+    };
+    c.ramp_volume(v0, observer)?;
+    c.ramp_young(y0, young, observer)?;
+    let outcome = c.finish(observer)?;
+    let (stages, iterations) = (c.stages, c.iterations);
+    let report = problem.report(&outcome.state.x)?;
+    Ok(Relaxation {
+        mesh,
+        problem,
+        outcome,
+        report,
+        young_modulus: young,
+        stages,
+        iterations,
+        seconds: start.elapsed().as_secs_f64(),
+        solver,
+    })
+}
+
+impl Relaxation {
+    /// Continues a converged relaxation to a thinner solid (smaller t/R, larger
+    /// Y = B/t²) at the same v̄ with the stiffness ramp of `protocol` and its final
+    /// settings; on success `self` holds the new converged state (on failure the
+    /// problem's Y is left at the last stage tried, and `outcome` at the old state).
+    pub fn stiffen(
+        &mut self,
+        protocol: &Protocol,
+        thickness_over_radius: f64,
+        observer: &mut dyn FnMut(Progress),
+    ) -> Result<(), MinimizeError> {
+        protocol.validate()?;
+        let start = Instant::now();
+        let young = young_of(thickness_over_radius)?;
+        if !(young >= self.young_modulus) {
+            return Err(MinimizeError::InvalidInput {
+                field: "thickness_over_radius",
+                value: thickness_over_radius.to_string(),
+                expected: "at most the current t/R (stiffness continuation goes up)",
+            });
+        }
+        let mut c = Continuation {
+            protocol,
+            problem: &mut self.problem,
+            solver: &mut self.solver,
+            x: self.outcome.state.x.clone(),
+            stages: Vec::new(),
+            iterations: 0,
+        };
+        c.solver.set_settings(protocol.stage_settings.clone())?;
+        let result = c
+            .ramp_young(self.young_modulus, young, observer)
+            .and_then(|()| c.finish(observer));
+        let (mut stages, iterations) = (c.stages, c.iterations);
+        self.stages.append(&mut stages);
+        self.iterations += iterations;
+        self.seconds += start.elapsed().as_secs_f64();
+        let outcome = result?;
+        self.report = self.problem.report(&outcome.state.x)?;
+        self.outcome = outcome;
+        self.young_modulus = young;
+        Ok(())
+    }
+}

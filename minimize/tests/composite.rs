@@ -1,0 +1,71 @@
+//! The composite-vesicle protocol (issue 6, acceptance item 2, at reduced size):
+//! a flat solid domain (eq M1 outline) in a fluid vesicle, relaxed by
+//! [`minimize::relax_composite`] and stiffened from t/R = 10⁻³ to 10⁻⁴.
+
+use minimize::{relax_composite, Protocol, Relaxation};
+
+/// The paper's convergence criteria (SI section 4, step 5): Newton step below 10⁻⁹,
+/// constraints at 10⁻¹⁰ relative, a minimum (lowest constrained eigenvalue > 0), and
+/// the solid nearly isometric to its flat reference: its integrated Gaussian
+/// curvature (angle deficits over solid-interior vertices) is far below that of a
+/// spherical cap of the same area, φs·4π (Gauss–Bonnet), because the curvature is
+/// expelled into the fluid boundary layer.
+fn assert_converged_minimum(r: &Relaxation, phi_s: f64, what: &str) {
+    let s = &r.outcome.state;
+    assert!(s.step < 1e-9, "{what}: Newton step {:e}", s.step);
+    assert!(
+        s.constraint_residual < 1e-10,
+        "{what}: constraints {:e}",
+        s.constraint_residual
+    );
+    let lowest = r.outcome.lowest_eigenvalue.expect("saddle check ran");
+    assert!(
+        lowest > 0.0,
+        "{what}: lowest constrained eigenvalue {lowest:e}"
+    );
+    let cap = phi_s * 4.0 * std::f64::consts::PI;
+    let k = r.report.solid_gaussian_curvature;
+    assert!(
+        k.abs() < 0.1 * cap,
+        "{what}: solid Gaussian curvature {k} vs cap {cap}"
+    );
+    assert!(r.report.energy_over_8pi_b.is_finite());
+    assert!((r.report.solid_area_fraction - phi_s).abs() < 1e-9);
+}
+
+#[test]
+fn small_composite_vesicle_converges_at_t_over_r_1e3_then_1e4() {
+    let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
+    // The flat solid makes the initial mesh's v̄ ≈ 0.77; ramp a little above it.
+    let v0 = mesh::composite_vesicle(&spec)
+        .unwrap()
+        .surface
+        .reduced_volume();
+    let target = v0 + 0.02;
+    let protocol = Protocol::new(spec, 1e-3, 0.4, target);
+    let mut r = relax_composite(&protocol, &mut |_| {}).unwrap();
+    assert!((r.report.reduced_volume - target).abs() < 1e-9);
+    assert_converged_minimum(&r, 0.08, "t/R = 1e-3");
+    let e3 = r.report.energy_over_8pi_b;
+    r.stiffen(&protocol, 1e-4, &mut |_| {}).unwrap();
+    assert_converged_minimum(&r, 0.08, "t/R = 1e-4");
+    // A stiffer solid cannot lower the minimum much: the strain is already tiny.
+    let e4 = r.report.energy_over_8pi_b;
+    assert!((e4 - e3).abs() < 0.05 * e3, "E/8πB {e3} -> {e4}");
+    assert!(r.young_modulus > 0.99e8);
+}
+
+#[test]
+fn bad_protocol_inputs_are_typed_errors() {
+    let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
+    for (t, nu, v) in [(0.0, 0.4, 0.9), (1e-3, 1.5, 0.9), (1e-3, 0.4, 1.2)] {
+        let e = relax_composite(&Protocol::new(spec.clone(), t, nu, v), &mut |_| {}).unwrap_err();
+        assert!(
+            matches!(e, minimize::MinimizeError::InvalidInput { .. }),
+            "{e}"
+        );
+    }
+    let bad_mesh = mesh::CompositeSpec::new(1.0, 0.08, 10);
+    let e = relax_composite(&Protocol::new(bad_mesh, 1e-3, 0.4, 0.9), &mut |_| {}).unwrap_err();
+    assert!(matches!(e, minimize::MinimizeError::Mesh { .. }), "{e}");
+}
