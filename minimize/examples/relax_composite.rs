@@ -1,7 +1,9 @@
 //! Runs the whole composite-vesicle protocol ([`minimize::relax_composite`]) and
 //! prints every stage.
 //!
-//! `cargo run --release -p minimize --example relax_composite -- [alpha] [phi_s] [v] [facets] [t_over_r]`
+//! `cargo run --release -p minimize --example relax_composite -- [alpha] [phi_s] [v] [facets] [t_over_r] [stiffen_to_t_over_r]`
+//!
+//! A `v` of 0 means "the mesh's own v̄ + 0.02" (the test's case); `VERBOSE=1` prints every iteration.
 
 use minimize::{relax_composite, Progress, Protocol};
 
@@ -10,8 +12,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let get = |i: usize, d: f64| args.get(i).map_or(Ok(d), |s| s.parse::<f64>());
     let alpha = get(1, 1.0)?;
     let phi_s = get(2, 0.08)?;
-    let reduced_volume = get(3, 0.95)?;
     let facets = get(4, 600.0)? as usize;
+    let mut reduced_volume = get(3, 0.0)?;
+    if reduced_volume == 0.0 {
+        let spec = mesh::CompositeSpec::new(alpha, phi_s, facets);
+        reduced_volume = mesh::composite_vesicle(&spec)?.surface.reduced_volume() + 0.02;
+    }
     let t_over_r = get(5, 1e-3)?;
     let verbose = std::env::var("VERBOSE").is_ok();
     let protocol = Protocol::new(
@@ -20,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         0.4,
         reduced_volume,
     );
-    let r = relax_composite(&protocol, &mut |p| match p {
+    let mut print = |p: Progress| match p {
         Progress::Stage(s) => println!(
             "{:?}: converged {} iterations {} {:.2}s E/8πB {:.8}",
             s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
@@ -36,6 +42,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.kind
         ),
         Progress::Iteration(..) => {}
+    };
+    let r = relax_composite(&protocol, &mut print).and_then(|mut r| {
+        let t = get(6, 0.0).unwrap_or(0.0);
+        if t > 0.0 {
+            let e = r.report.energy_over_8pi_b;
+            let (its, s) = (r.iterations, r.seconds);
+            println!("at t/R = {t_over_r:e}: E/8πB {e:.10} iterations {its} {s:.2}s step {:.2e} lowest {:?} solid K {:.4e}",
+                r.outcome.state.step, r.outcome.lowest_eigenvalue, r.report.solid_gaussian_curvature);
+            r.stiffen(&protocol, t, &mut print)?;
+        }
+        Ok(r)
     });
     let r = match r {
         Ok(r) => r,

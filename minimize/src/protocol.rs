@@ -251,7 +251,11 @@ impl Continuation<'_> {
         let mut its = 0;
         let mut round = 0;
         let result = loop {
-            if averaging > 0.0 {
+            // Stiffness stages start from the converged mesh as it is (averaging
+            // would change the discretisation and cost a full re-convergence); only
+            // their retry rounds re-average.
+            let first_young = round == 0 && matches!(stage, Stage::YoungModulus(_));
+            if averaging > 0.0 && !first_young {
                 self.problem.tangential_average(&mut x0, averaging);
             }
             let result = self
