@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use error::XtaskError;
 
 const USAGE: &str = "usage:
-  cargo xtask scene FILE.toml [--json]
+  cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
   cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]
   cargo xtask work-precision [--out DIR]
   cargo xtask compare-evolver [--out DIR]";
@@ -54,9 +54,16 @@ fn run(args: &[String]) -> Result<(), XtaskError> {
 fn run_scene(args: &[String]) -> Result<(), XtaskError> {
     let mut file = None;
     let mut json = false;
-    for a in args {
+    let mut mesh_out: Option<PathBuf> = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
         match a.as_str() {
             "--json" => json = true,
+            "--mesh-out" => {
+                mesh_out = Some(PathBuf::from(it.next().ok_or_else(|| {
+                    XtaskError::Usage(format!("`--mesh-out` needs a file name\n{USAGE}"))
+                })?))
+            }
             s if s.starts_with("--") => {
                 return Err(XtaskError::Usage(format!(
                     "unknown option `{s}` for `scene`\n{USAGE}"
@@ -74,7 +81,7 @@ fn run_scene(args: &[String]) -> Result<(), XtaskError> {
     let file =
         file.ok_or_else(|| XtaskError::Usage(format!("`scene` needs a FILE.toml\n{USAGE}")))?;
     let loaded = scene::load(&file)?;
-    let out = scene::run(&loaded)?;
+    let out = scene::run_with(&loaded, mesh_out.as_deref())?;
     if json {
         let text = serde_json::to_string(&out).map_err(|e| XtaskError::Io {
             path: "stdout".into(),

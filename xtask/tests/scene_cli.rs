@@ -261,3 +261,90 @@ fn bad_tension_inputs_are_rejected() {
         assert_bad(&out, needles);
     }
 }
+
+/// A fluid vesicle (φs = 0) at v̄ = 0.9 relaxes to the prolate shape: the `"vesicle"` JSON keys, a converged
+/// Newton step, a positive lowest eigenvalue, and the mesh written for ParaView.
+#[test]
+fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
+    let mesh_out = std::env::temp_dir().join(format!("xtask-prolate-{}.vtk", std::process::id()));
+    let out = xtask()
+        .arg(scenes_dir().join("fluid-vesicle-prolate.toml"))
+        .arg("--json")
+        .arg("--mesh-out")
+        .arg(&mesh_out)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ves = &v["vesicle"];
+    for key in [
+        "energy_over_8pi_b",
+        "bending_fluid_over_8pi_b",
+        "bending_solid_over_8pi_b",
+        "strain_over_8pi_b",
+        "reduced_volume",
+        "solid_area_fraction",
+        "solid_gaussian_curvature",
+        "lowest_eigenvalue",
+        "iterations",
+        "facets",
+        "seconds",
+    ] {
+        assert!(ves.get(key).is_some(), "missing `{key}` in {ves}");
+    }
+    // Prolate fluid vesicle at v̄ = 0.9: E/(8πB) ≈ 1.19 (Helfrich; 1.1927 on 1280 facets, 1.1904 on 5120).
+    let e = ves["energy_over_8pi_b"].as_f64().unwrap();
+    assert!((e - 1.19).abs() < 0.01, "{e}");
+    assert!((ves["reduced_volume"].as_f64().unwrap() - 0.9).abs() < 1e-9);
+    assert!(ves["newton_step"].as_f64().unwrap() < 1e-9);
+    assert!(ves["lowest_eigenvalue"].as_f64().unwrap() > 0.0);
+    let vtk = std::fs::read_to_string(&mesh_out).unwrap();
+    assert!(vtk.starts_with("# vtk DataFile") && vtk.contains("mean_curvature"));
+    std::fs::remove_file(&mesh_out).unwrap();
+}
+
+#[test]
+fn bad_vesicle_inputs_are_rejected() {
+    let base = "[membrane]\ndppc_wt_percent = 50.0\n";
+    let cases: [(&str, &[&str]); 5] = [
+        (
+            "[vesicle]\nreduced_volume = 1.0\n",
+            &["vesicle.reduced_volume", "(0, 1)"],
+        ),
+        (
+            "[vesicle]\nreduced_volume = 0.99\n[domain]\nsolid_area_fraction = 0.5\n",
+            &["domain.solid_area_fraction", "[0, 0.3]"],
+        ),
+        (
+            "[vesicle]\nreduced_volume = 0.99\n[domain]\nalpha = 4.0\nsolid_area_fraction = 0.02\n",
+            &["domain.alpha", "[1, 3.5]"],
+        ),
+        (
+            "[domain]\nsolid_area_fraction = 0.02\n",
+            &["vesicle.reduced_volume", "missing"],
+        ),
+        (
+            "[vesicle]\nreduced_volume = 0.99\n[elasticity]\npoisson_ratio = 0.5\n",
+            &["elasticity.poisson_ratio", "(-1, 0.5)"],
+        ),
+    ];
+    for (i, (extra, needles)) in cases.iter().enumerate() {
+        let out = run_text(&format!("bad-vesicle-{i}.toml"), &format!("{base}{extra}"));
+        assert_bad(&out, needles);
+    }
+    let path = std::env::temp_dir()
+        .join(format!("xtask-scene-tests-{}", std::process::id()))
+        .join("ok.toml");
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(&path, format!("{base}[vesicle]\nreduced_volume = 0.9\n")).unwrap();
+    let out = xtask()
+        .arg(&path)
+        .args(["--mesh-out", "relaxed.stl"])
+        .output()
+        .unwrap();
+    assert_bad(&out, &["--mesh-out", "relaxed.stl", ".vtk"]);
+}

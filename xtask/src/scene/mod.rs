@@ -21,6 +21,7 @@
 mod membrane;
 mod phase_stage;
 mod tension_stage;
+mod vesicle_stage;
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +32,7 @@ use crate::error::XtaskError;
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
 pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
+pub use vesicle_stage::{DomainSection, ElasticitySection, MeshSection, VesicleOutput};
 
 /// A whole scene file.
 #[derive(Debug, Clone, Deserialize)]
@@ -48,6 +50,13 @@ pub struct Scene {
     pub tension: Option<TensionSection>,
     /// Overrides of the physical properties of Table 1.
     pub properties: Option<PropertiesSection>,
+    /// The solid domain: its presence (or `[mesh]`, `[elasticity]`, `vesicle.reduced_volume`) runs the
+    /// vesicle minimisation.
+    pub domain: Option<DomainSection>,
+    /// Mesh resolution of the minimisation.
+    pub mesh: Option<MeshSection>,
+    /// Elastic constants of the solid.
+    pub elasticity: Option<ElasticitySection>,
 }
 
 /// A scene with the file it came from (for error messages and relative paths).
@@ -70,6 +79,9 @@ pub struct SceneOutput {
     /// The tension stage (`[cooling]` or `[tension]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tension: Option<tension::TensionSummary>,
+    /// The vesicle minimisation (`[domain]`, `[mesh]`, `[elasticity]` or `vesicle.reduced_volume`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vesicle: Option<VesicleOutput>,
 }
 
 /// Reads and parses a scene file; schema errors carry the TOML line and column.
@@ -96,26 +108,39 @@ pub fn parse(text: &str, file: &str, dir: PathBuf) -> Result<LoadedScene, XtaskE
     })
 }
 
-/// Runs every stage the scene asks for. All inputs are validated before anything is computed.
-pub fn run(loaded: &LoadedScene) -> Result<SceneOutput, XtaskError> {
+/// Runs every stage the scene asks for, writing the relaxed vesicle mesh to `mesh_out` (`.vtk` or `.ply`) if
+/// given. All inputs are validated before anything is computed.
+pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOutput, XtaskError> {
     let ctx = Ctx { file: &loaded.file };
     let membrane = loaded.scene.membrane.build(&ctx, &loaded.dir)?;
-    if loaded.scene.vesicle.is_some()
-        && loaded.scene.cooling.is_none()
-        && loaded.scene.tension.is_none()
-    {
+    let sc = &loaded.scene;
+    let wants_tension = sc.cooling.is_some() || sc.tension.is_some();
+    let wants_vesicle = sc.domain.is_some()
+        || sc.mesh.is_some()
+        || sc.elasticity.is_some()
+        || sc
+            .vesicle
+            .as_ref()
+            .is_some_and(|v| v.reduced_volume.is_some());
+    if sc.vesicle.is_some() && !wants_tension && !wants_vesicle {
         return Err(ctx.invalid(
             "vesicle",
             "given",
-            "no stage uses it: add a `[cooling]` or `[tension]` section for the tension history",
+            "no stage uses it: add `[cooling]` for the tension history or `reduced_volume` for a minimisation",
+        ));
+    }
+    if mesh_out.is_some() && !wants_vesicle {
+        return Err(ctx.invalid(
+            "--mesh-out",
+            "given",
+            "needs a vesicle minimisation in the scene",
         ));
     }
     let phase = match &loaded.scene.phase {
         Some(section) => Some(section.run(&ctx, &membrane)?),
         None => None,
     };
-    let sc = &loaded.scene;
-    let tension = if sc.cooling.is_some() || sc.tension.is_some() {
+    let tension = if wants_tension {
         let inputs = tension_stage::TensionInputs {
             vesicle: sc.vesicle.as_ref(),
             cooling: sc.cooling.as_ref(),
@@ -133,7 +158,23 @@ pub fn run(loaded: &LoadedScene) -> Result<SceneOutput, XtaskError> {
         }
         None
     };
-    Ok(SceneOutput { phase, tension })
+    let vesicle = if wants_vesicle {
+        let inputs = vesicle_stage::VesicleInputs {
+            domain: sc.domain.as_ref(),
+            mesh: sc.mesh.as_ref(),
+            elasticity: sc.elasticity.as_ref(),
+            reduced_volume: sc.vesicle.as_ref().and_then(|v| v.reduced_volume),
+            mesh_out,
+        };
+        Some(inputs.run(&ctx)?)
+    } else {
+        None
+    };
+    Ok(SceneOutput {
+        phase,
+        tension,
+        vesicle,
+    })
 }
 
 /// Validation context: knows the file name for error messages.
@@ -193,6 +234,26 @@ pub fn summary(out: &SceneOutput) -> String {
     if let Some(t) = &out.tension {
         s.push_str(&tension_summary(t));
     }
+    if let Some(v) = &out.vesicle {
+        s.push_str(&format!(
+            "vesicle: E/8πB = {:.6} (fluid bending {:.6}, solid bending {:.6}, strain {:.3e})\n  v̄ = {:.6}, φs = \
+             {:.4}, ∫_solid K dA = {:.3e}, lowest eigenvalue {}\n  step {:.1e}, constraints {:.1e}, {} iterations, \
+             {} facets, {:.1} s\n",
+            v.energy_over_8pi_b,
+            v.bending_fluid_over_8pi_b,
+            v.bending_solid_over_8pi_b,
+            v.strain_over_8pi_b,
+            v.reduced_volume,
+            v.solid_area_fraction,
+            v.solid_gaussian_curvature,
+            v.lowest_eigenvalue.map_or("not computed".into(), |l| format!("{l:.3e}")),
+            v.newton_step,
+            v.constraint_residual,
+            v.iterations,
+            v.facets,
+            v.seconds
+        ));
+    }
     s
 }
 
@@ -244,7 +305,7 @@ mod robustness {
 
     fn run_text(text: &str) -> Result<SceneOutput, XtaskError> {
         let loaded = parse(text, "fuzz.toml", PathBuf::from("."))?;
-        run(&loaded)
+        run_with(&loaded, None)
     }
 
     fn value() -> impl Strategy<Value = String> {

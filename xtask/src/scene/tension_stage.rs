@@ -17,8 +17,10 @@ use crate::error::XtaskError;
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VesicleSection {
-    /// Vesicle diameter, µm, in (0, 10⁴].
+    /// Vesicle diameter, µm, in (0, 10⁴] (tension stage).
     pub diameter_um: Option<f64>,
+    /// Target reduced volume v̄ = √(36π) V/A^{3/2}, in (0, 1) (vesicle minimisation).
+    pub reduced_volume: Option<f64>,
 }
 
 /// `[cooling]`: a linear ramp by default; `hold_c` adds a hold (ramp then hold), `tail_time_constant_minutes`
