@@ -11,6 +11,9 @@
 //! - [`Minimizer`]: built once per problem structure (free-coordinate map, Hessian
 //!   pattern, AMD ordering and symbolic Cholesky); `minimize` refills values and
 //!   factorises numerically every iteration.
+//! - [`relax_composite`] / [`Protocol`]: the whole composite-vesicle protocol (mesh,
+//!   adaptive v̄ ramp at Y = 10⁴, adaptive √10 stiffness ramp, final 10⁻⁹ run with
+//!   the saddle check); [`Relaxation::stiffen`] continues to a thinner solid.
 //!
 //! # Algorithm (one iteration)
 //! 1. Iterates are feasible: after every trial step the constraints are restored to
