@@ -204,13 +204,9 @@ fn relax_fluid(
     let mut solver = Minimizer::new(&problem.problem, Settings::default())?;
     let outcome = solver.minimize_with(&problem.problem, &x0, &mut |_| {})?;
     let mut relaxed = surface.clone();
-    let pos: Vec<nalgebra::Vector3<f64>> = outcome
-        .state
-        .x
-        .chunks_exact(3)
-        .map(|c| nalgebra::Vector3::new(c[0], c[1], c[2]))
-        .collect();
-    relaxed.set_positions(&pos).map_err(mesh_err)?;
+    relaxed
+        .set_positions(&unflatten(&outcome.state.x))
+        .map_err(mesh_err)?;
     Ok((relaxed, problem, outcome))
 }
 
@@ -220,12 +216,9 @@ fn write_mesh(path: &Path, surface: &mesh::Surface, x: &[f64]) -> Result<(), Xta
         path: path.display().to_string(),
         message: format!("cannot write the mesh: {e}"),
     };
-    let pos: Vec<nalgebra::Vector3<f64>> = x
-        .chunks_exact(3)
-        .map(|c| nalgebra::Vector3::new(c[0], c[1], c[2]))
-        .collect();
     let mut s = surface.clone();
-    s.set_positions(&pos).map_err(|e| io(e.to_string()))?;
+    s.set_positions(&unflatten(x))
+        .map_err(|e| io(e.to_string()))?;
     let h = s.mean_curvature_cotangent();
     let k = s.angle_deficits();
     let solid: Vec<f64> = s
@@ -255,4 +248,11 @@ fn write_mesh(path: &Path, surface: &mesh::Surface, x: &[f64]) -> Result<(), Xta
     };
     res.map_err(|e| io(e.to_string()))?;
     crate::output::write_atomic(path, &buf)
+}
+
+/// Vertex positions from flat coordinates (the inverse of `elastic::flatten`).
+fn unflatten(x: &[f64]) -> Vec<nalgebra::Vector3<f64>> {
+    x.chunks_exact(3)
+        .map(|c| nalgebra::Vector3::new(c[0], c[1], c[2]))
+        .collect()
 }
