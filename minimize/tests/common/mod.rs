@@ -233,47 +233,12 @@ impl SmoothFunction for PolygonArea {
     }
 }
 
-/// Regular icosahedron: 12 vertices (circumradius 1) and 20 faces, outward oriented.
+/// Regular icosahedron: 12 vertices (circumradius 1) and 20 faces, outward oriented (mesh's, as flat
+/// coordinates and `usize` faces).
 pub fn icosahedron() -> (Vec<f64>, Vec<[usize; 3]>) {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let raw = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ];
-    let s = (1.0 + t * t).sqrt();
-    let x = raw.iter().flat_map(|p| p.map(|c| c / s)).collect();
-    let faces = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
+    let (pos, tris) = mesh::icosahedron();
+    let x = pos.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    let faces = tris.iter().map(|t| t.map(|v| v as usize)).collect();
     (x, faces)
 }
 
