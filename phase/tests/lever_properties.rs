@@ -41,10 +41,11 @@ proptest! {
         prop_assert_eq!(m.solid_area_fraction(tl).unwrap(), 0.0);
         let eps = 1e-7;
         if tl - eps > 16.9 {
+            // Just below the liquidus φs is small and grows linearly, with the one-sided slope at the kink
+            // (steep next to the solidus, where y_A − z is small).
             let below = m.solid_area_fraction(tl - eps).unwrap();
-            prop_assert!((0.0..1e-5).contains(&below), "{}", below);
-            // One-sided derivative at the kink matches the slope of φs just below it.
             let d = m.d_solid_area_fraction_dt(tl).unwrap();
+            prop_assert!(below >= 0.0 && below <= 2.0 * eps * d.abs(), "{} vs slope {}", below, d);
             prop_assert!((below / eps + d).abs() <= 1e-3 * d.abs().max(1e-6), "{} vs {}", below / eps, d);
         }
     }
