@@ -7,6 +7,10 @@
 
 use minimize::{relax_composite, Progress, Protocol};
 
+#[path = "shared/quality.rs"]
+mod shared_quality;
+use shared_quality::quality;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let get = |i: usize, d: f64| args.get(i).map_or(Ok(d), |s| s.parse::<f64>());
@@ -81,49 +85,4 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         quality(&r.mesh.surface, &r.outcome.state.x);
     }
     Ok(())
-}
-
-/// Prints the worst facets (smallest angle) with their vertex classes.
-fn quality(surface: &mesh::Surface, x: &[f64]) {
-    let p = |v: u32| {
-        nalgebra::Vector3::new(
-            x[3 * v as usize],
-            x[3 * v as usize + 1],
-            x[3 * v as usize + 2],
-        )
-    };
-    let q = |v: u32| surface.positions()[v as usize];
-    let mut worst: Vec<(f64, f64, usize)> = surface
-        .triangles()
-        .iter()
-        .enumerate()
-        .map(|(f, t)| {
-            let ang = |pts: [nalgebra::Vector3<f64>; 3]| {
-                (0..3)
-                    .map(|i| {
-                        let a = pts[(i + 1) % 3] - pts[i];
-                        let b = pts[(i + 2) % 3] - pts[i];
-                        a.angle(&b).to_degrees()
-                    })
-                    .fold(180.0, f64::min)
-            };
-            (
-                ang([p(t[0]), p(t[1]), p(t[2])]),
-                ang([q(t[0]), q(t[1]), q(t[2])]),
-                f,
-            )
-        })
-        .collect();
-    worst.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
-    for (a, a0, f) in worst.iter().take(8) {
-        let t = surface.triangles()[*f];
-        let cls: Vec<_> = t
-            .iter()
-            .map(|v| surface.vertex_classes()[*v as usize])
-            .collect();
-        println!(
-            "facet {f}: min angle {a:.2} (initial {a0:.2}) {cls:?} {:?}",
-            p(t[0])
-        );
-    }
 }
