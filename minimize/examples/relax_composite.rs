@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p minimize --example relax_composite -- [alpha] [phi_s] [v] [facets] [t_over_r] [stiffen_to_t_over_r]`
 //!
-//! A `v` of 0 means "the mesh's own v̄ + 0.02" (the test's case); `VERBOSE=1` prints every iteration.
+//! A `v` of 0 means "the generated mesh's own v̄ + 0.02" (the flat-top test's case);
+//! `VERBOSE=1` prints every iteration.
 
 use minimize::{relax_composite, Progress, Protocol};
 
@@ -24,25 +25,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let t_over_r = get(5, 1e-3)?;
     let verbose = std::env::var("VERBOSE").is_ok();
-    let protocol = Protocol::new(
-        mesh::CompositeSpec::new(alpha, phi_s, facets),
-        t_over_r,
-        0.4,
-        reduced_volume,
-    );
+    let mut spec = mesh::CompositeSpec::new(alpha, phi_s, facets);
+    // BOUNDARY_LAYER=1: outline edge √(tR)/3 (the mesh issue's graded band).
+    if std::env::var("BOUNDARY_LAYER").is_ok() {
+        spec = spec.with_boundary_layer(get(5, 1e-3)?);
+    }
+    let mut protocol = Protocol::new(spec, t_over_r, 0.4, reduced_volume);
+    // Knobs: AVERAGING (fraction, default 0.5), FLAT_TOP=1 (start from the SI mesh as
+    // generated), Y0 (Young modulus of the volume ramp).
+    if let Some(a) = std::env::var("AVERAGING").ok().and_then(|s| s.parse().ok()) {
+        protocol.averaging = a;
+    }
+    if std::env::var("FLAT_TOP").is_ok() {
+        protocol = protocol.with_start(minimize::Start::FlatTop);
+    }
+    if let Some(y) = std::env::var("Y0").ok().and_then(|s| s.parse().ok()) {
+        protocol.initial_young_modulus = y;
+    }
     let mut print = |p: Progress| match p {
         Progress::Stage(s) => println!(
             "{:?}: converged {} iterations {} {:.2}s E/8πB {:.8}",
             s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
         ),
         Progress::Iteration(stage, r) if verbose => println!(
-            "  {stage:?} {:4} E {:.10} N {:.2e} a {:.2e} g {:.2e} sh {:.2e} {:?}",
+            "  {stage:?} {:4} E {:.10} N {:.2e} a {:.2e} g {:.2e} sh {:.2e} cg {} neg {} {:?}",
             r.iteration,
             r.energy / (8.0 * std::f64::consts::PI),
             r.newton_step,
             r.alpha,
             r.gradient,
             r.shift,
+            r.cg_iterations,
+            r.negative_curvature,
             r.kind
         ),
         Progress::Iteration(..) => {}

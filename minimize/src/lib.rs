@@ -12,13 +12,15 @@
 //!   pattern, AMD ordering and symbolic Cholesky); `minimize` refills values and
 //!   factorises numerically every iteration.
 //! - [`relax_composite`] / [`Protocol`]: the whole composite-vesicle protocol (mesh,
+//!   two-cap start at the target v̄ ([`embedding`]),
 //!   adaptive v̄ ramp at Y = 10⁴, adaptive √10 stiffness ramp, final 10⁻⁹ run with
 //!   the saddle check); [`Relaxation::stiffen`] continues to a thinner solid.
 //!
 //! # Algorithm (one iteration)
 //! 1. Iterates are feasible: after every trial step the constraints are restored to
 //!    [`Settings::constraint_tolerance`] (relative) by Gauss–Newton projection
-//!    x ← x − M⁻¹Cᵀ(CM⁻¹Cᵀ)⁺ r with fresh gradients (quadratic convergence).
+//!    x ← x − Cᵀ(CCᵀ)⁺ r with fresh gradients (quadratic convergence;
+//!    [`RestorationMetric`]).
 //! 2. Least-squares multipliers ν = −(CM⁻¹Cᵀ)⁺CM⁻¹∇E; Hessian of the Lagrangian
 //!    H = ∇²E + Σ ν\_k ∇²c\_k on the fixed sparse pattern.
 //! 3. Inertia control by trial Cholesky: the smallest δ ∈ {0, δ\_last/4, ×10, …}
@@ -45,6 +47,7 @@
 mod assembly;
 mod dense;
 mod eigen;
+pub mod embedding;
 mod error;
 mod factor;
 mod function;
@@ -64,8 +67,11 @@ pub use gauge::{rigid_body_constraints, rigid_body_gauge, rigid_body_modes};
 pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};
-pub use protocol::{relax_composite, Progress, Protocol, Relaxation, Stage, StageRecord};
-pub use solver::{Counts, IterationRecord, Minimizer, Outcome, Settings, State, StepKind};
+pub use protocol::{relax_composite, Progress, Protocol, Relaxation, Stage, StageRecord, Start};
+pub use solver::{
+    Counts, FrameUpdates, IterationRecord, Minimizer, Outcome, RestorationMetric, Settings, State,
+    StepKind,
+};
 pub use vesicle::{
     ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,
 };

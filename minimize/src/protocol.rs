@@ -1,22 +1,29 @@
 //! The whole relaxation protocol of a composite vesicle (SI section 4, step 5):
-//! build the mesh, ramp the reduced volume at a moderate stiffness, ramp the
+//! build the mesh, start from a shape at the target reduced volume, ramp the
 //! stiffness Y = B/t² up to the target by factors of √10, and converge the final
 //! state to the paper's 10⁻⁹ step with the saddle check.
 //!
-//! Why this order (measured on `CompositeSpec::new(1.0, 0.08, 600)`, 3264 facets,
-//! initial v̄ = 0.77 because the solid starts flat):
+//! Why this order:
+//! - the paper starts from the mesh as generated (flat top on a spherical cap,
+//!   v̄ ≈ 0.77) and ramps v̄ up. Its 90° crease and the large shape change fold facets
+//!   at petaled outlines (measured: α = 2.1, φs = 0.08, 10⁴ facets, stuck at
+//!   v̄ = 0.7696). [`Start::TwoCaps`] (the default) re-embeds the same mesh on two
+//!   spherical caps whose discrete v̄ is already the target
+//!   ([`crate::embedding::two_cap_embedding`]: the solid keeps its area and is only
+//!   sheared by the equal-area map), so the volume ramp is empty and the first stage
+//!   converges in about 45 Newton iterations at Y = 10⁴ (same case: 7 s).
+//!   [`Start::FlatTop`] keeps the paper's start;
 //! - at Y = 10² the strain cannot hold the solid triangles against the star_perp
 //!   bending energy, which decreases by collapsing them (min angle → 0°, projected
-//!   gradient → 10⁸): no convergence. At Y = 10⁴ the same step converges in 44
-//!   Newton iterations. So the ramp starts at [`Protocol::initial_young_modulus`]
-//!   (10⁴, or the target if smaller);
-//! - jumping straight to Y = 10⁶ with a large volume change collapses fluid facets
-//!   (normal-only fluid steps carry the mesh a long way without tangential
-//!   re-spacing). So v̄ moves in adaptive steps (halved on failure, grown after an
-//!   easy success), each warm-started from the last converged state after a
-//!   tangential re-averaging of the fluid ([`VesicleProblem::tangential_average`]);
-//! - Y then grows by [`Protocol::young_factor`] per stage at the target v̄, also
-//!   adaptively (the factor's logarithm is halved on failure).
+//!   gradient → 10⁸): no convergence. At Y = 10⁴ it converges. So the first stage
+//!   runs at [`Protocol::initial_young_modulus`] (10⁴, or the target if smaller);
+//! - a volume ramp, when there is one, moves v̄ in adaptive steps (halved on
+//!   failure, grown after an easy success), each warm-started from the last converged
+//!   state after a tangential re-averaging of the fluid
+//!   ([`VesicleProblem::tangential_average`]);
+//! - Y then grows by [`Protocol::young_factor`] per stage at the target v̄,
+//!   adaptively (the factor's logarithm is halved on failure). Measured on the case
+//!   above at t/R = 10⁻⁴: eight stages, 403 iterations, 70 s, final step 2e-13.
 //!
 //! Intermediate stages use loose tolerances ([`Protocol::stage_settings`]); the last
 //! run uses the caller's [`Settings`] (10⁻⁹ step, saddle check).
@@ -26,7 +33,7 @@ use std::time::Instant;
 use mesh::{CompositeMesh, CompositeSpec};
 
 use crate::error::MinimizeError;
-use crate::solver::{IterationRecord, Minimizer, Outcome, Settings};
+use crate::solver::{FrameUpdates, IterationRecord, Minimizer, Outcome, Settings};
 use crate::vesicle::{StepMode, VesicleProblem, VesicleReport};
 
 /// Which continuation a stage belongs to.
@@ -64,6 +71,16 @@ pub enum Progress<'a> {
     Stage(&'a StageRecord),
 }
 
+/// Where the minimisation starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// The mesh as generated: flat top on a spherical cap (SI section 4, v̄ ≈ 0.77).
+    FlatTop,
+    /// The same mesh re-embedded as a sphere with a flat slice near the target v̄
+    /// ([`crate::embedding::sliced_sphere`]); the default.
+    TwoCaps,
+}
+
 /// The relaxation protocol for one composite vesicle.
 #[derive(Debug, Clone)]
 pub struct Protocol {
@@ -94,6 +111,8 @@ pub struct Protocol {
     pub stage_settings: Settings,
     /// Rounds (re-average, restart) per stage before the increment is halved; default 5.
     pub rounds: usize,
+    /// Starting shape; default [`Start::TwoCaps`].
+    pub start: Start,
 }
 
 impl Protocol {
@@ -125,7 +144,32 @@ impl Protocol {
                 ..Settings::default()
             },
             rounds: 5,
+            start: Start::TwoCaps,
         }
+    }
+
+    /// The same protocol from another start, with the frame updates that start needs:
+    /// [`FrameUpdates::PerRun`] for [`Start::TwoCaps`] (the default: small shape
+    /// changes, quadratic Newton on a fixed parametrisation) and
+    /// [`FrameUpdates::EveryIteration`] for [`Start::FlatTop`] (the volume ramp carries
+    /// the fluid normals through large rotations; measured: with per-run frames the
+    /// flat-top ramp of `CompositeSpec::new(1.0, 0.08, 600)` sticks at v̄ = 0.768).
+    ///
+    /// ```
+    /// use minimize::{FrameUpdates, Protocol, Start};
+    /// let p = Protocol::new(mesh::CompositeSpec::new(1.0, 0.08, 600), 1e-3, 0.4, 0.79)
+    ///     .with_start(Start::FlatTop);
+    /// assert_eq!(p.settings.frame_updates, FrameUpdates::EveryIteration);
+    /// ```
+    pub fn with_start(mut self, start: Start) -> Self {
+        let updates = match start {
+            Start::FlatTop => FrameUpdates::EveryIteration,
+            Start::TwoCaps => FrameUpdates::PerRun,
+        };
+        self.start = start;
+        self.settings.frame_updates = updates;
+        self.stage_settings.frame_updates = updates;
+        self
     }
 
     fn validate(&self) -> Result<(), MinimizeError> {
@@ -397,7 +441,7 @@ fn young_of(thickness_over_radius: f64) -> Result<f64, MinimizeError> {
 ///
 /// ```no_run
 /// use minimize::{relax_composite, Progress, Protocol};
-/// let protocol = Protocol::new(mesh::CompositeSpec::new(1.0, 0.08, 600), 1e-3, 0.4, 0.79);
+/// let protocol = Protocol::new(mesh::CompositeSpec::new(1.0, 0.08, 600), 1e-3, 0.4, 0.99);
 /// let r = relax_composite(&protocol, &mut |p| {
 ///     if let Progress::Stage(s) = p {
 ///         println!("{s:?}");
@@ -422,14 +466,31 @@ pub fn relax_composite(
         poisson_ratio: protocol.poisson_ratio,
         ..elastic::Parameters::default()
     };
-    let v0 = mesh.surface.reduced_volume();
+    let surface = match protocol.start {
+        Start::FlatTop => mesh.surface.clone(),
+        Start::TwoCaps => {
+            let mut s = mesh.surface.clone();
+            s.set_positions(&crate::embedding::two_cap_embedding(
+                &mesh,
+                protocol.reduced_volume,
+            ))
+            .map_err(|e| MinimizeError::Mesh {
+                reason: e.to_string(),
+            })?;
+            s
+        }
+    };
+    let v0 = surface.reduced_volume();
     let mut problem = VesicleProblem::with_step_mode(
-        &mesh.surface,
+        &surface,
         &mesh.reference_positions,
         &params,
         v0.min(1.0),
         StepMode::NormalFluid,
     )?;
+    // The areas of the generated mesh define the problem (φs exact, A = 4π).
+    let fluid_area = mesh.surface.region_area(mesh::Region::Fluid);
+    problem.set_fluid_area(fluid_area, v0.min(1.0))?;
     let mut solver = Minimizer::new(&problem.problem, protocol.stage_settings.clone())?;
     let x = problem.initial_coordinates();
     let mut c = Continuation {

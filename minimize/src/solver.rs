@@ -53,6 +53,38 @@ pub struct Settings {
     pub max_saddle_escapes: usize,
     /// Lanczos iterations for the saddle check.
     pub lanczos_steps: usize,
+    /// Norm of the minimum-norm restoration correction.
+    pub restoration_metric: RestorationMetric,
+    /// When step frames ([`crate::StepFrames`]) are recomputed.
+    pub frame_updates: FrameUpdates,
+}
+
+/// When the step frames of a problem are recomputed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameUpdates {
+    /// Once per run, at its start: the run minimises over the fixed linear
+    /// parametrisation x₀ + T t, a smooth problem on which Newton converges
+    /// quadratically (the default).
+    PerRun,
+    /// At every iteration: the parametrisation follows the iterate. With normal-only
+    /// fluid frames the problem then changes under the iteration wherever the
+    /// tangential gradient is not zero, and convergence is at best linear (measured:
+    /// α = 1, φs = 0.02, v̄ = 0.995 at Y = 3·10⁶ creeps by 10⁻¹⁰ per iteration with
+    /// inertia shifts of 1–30 for 200 iterations).
+    EveryIteration,
+}
+
+/// Which norm the constraint restoration minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RestorationMetric {
+    /// Plain Euclidean norm of the coordinate change (Surface Evolver's projection;
+    /// the default). The correction at a vertex scales with its constraint gradient,
+    /// i.e. with its local area, so fine facets move little.
+    Euclidean,
+    /// The inertia-control metric M (lumped vertex areas): the correction scales like
+    /// 1/h and concentrates on the finest facets (measured: on a 10⁴-facet α = 2.1
+    /// composite it crumples the graded band along the outline, solid bending ×70).
+    Metric,
 }
 
 impl Default for Settings {
@@ -75,6 +107,8 @@ impl Default for Settings {
             saddle_step: 1e-2,
             max_saddle_escapes: 5,
             lanczos_steps: 60,
+            restoration_metric: RestorationMetric::Euclidean,
+            frame_updates: FrameUpdates::PerRun,
         }
     }
 }
@@ -382,6 +416,30 @@ impl Minimizer {
     /// Projects `x` back onto the constraint set: x ← x − M⁻¹Cᵀ(C M⁻¹ Cᵀ)⁺ r, with
     /// fresh gradients each projection (Gauss–Newton, quadratically convergent),
     /// until every relative residual is below the tolerance.
+    /// Projects `x` onto the constraints (the restoration of every iteration: Gauss–Newton
+    /// steps x ← x − M⁻¹Cᵀ(CM⁻¹Cᵀ)⁺r in the step frames at `x`), returning the number of
+    /// projections; on failure `x` holds the last projection.
+    pub fn project_onto_constraints(
+        &mut self,
+        problem: &Problem,
+        x: &mut [f64],
+    ) -> Result<usize, MinimizeError> {
+        self.check_shape(problem, x)?;
+        self.assembly.update_frames(problem, x);
+        let before = x.to_vec();
+        self.restore(problem, x).map_err(|f| {
+            let last = self.state(
+                &before,
+                problem.energy(&before),
+                0,
+                f64::INFINITY,
+                f64::INFINITY,
+                problem,
+            );
+            self.fail(f, 0, last)
+        })
+    }
+
     pub(crate) fn restore(&mut self, problem: &Problem, x: &mut [f64]) -> Result<usize, Failure> {
         let m = problem.constraints().len();
         if m == 0 {
@@ -411,7 +469,15 @@ impl Minimizer {
             self.counts.gradients += 1;
             self.assembly
                 .constraint_gradients(problem, x, &mut self.cons);
-            let metric = &self.assembly.metric;
+            // Minimum-norm correction in the norm of `restoration_metric` (see there).
+            let ones;
+            let metric: &[f64] = match self.settings.restoration_metric {
+                RestorationMetric::Metric => &self.assembly.metric,
+                RestorationMetric::Euclidean => {
+                    ones = vec![1.0; self.assembly.n()];
+                    &ones
+                }
+            };
             let mut a = DMatrix::zeros(m, m);
             for i in 0..m {
                 for j in 0..=i {
@@ -716,7 +782,9 @@ impl Minimizer {
                 });
             }
             *iteration += 1;
-            self.assembly.update_frames(problem, x);
+            if self.settings.frame_updates == FrameUpdates::EveryIteration {
+                self.assembly.update_frames(problem, x);
+            }
             // Gradient, constraint gradients, multipliers, projected gradient.
             self.counts.gradients += 1;
             self.assembly.energy_gradient(problem, x, &mut g);

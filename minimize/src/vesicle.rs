@@ -410,6 +410,31 @@ impl VesicleProblem {
         self.problem.set_target(self.volume_index, v)
     }
 
+    /// Sets the fluid-area target (and with it the total area that v̄ refers to),
+    /// keeping the target reduced volume: used when a run starts from another
+    /// embedding of the mesh than the one whose areas define the problem.
+    pub fn set_fluid_area(
+        &mut self,
+        fluid_area: f64,
+        reduced_volume: f64,
+    ) -> Result<(), MinimizeError> {
+        if !(fluid_area > 0.0 && fluid_area.is_finite()) {
+            return Err(MinimizeError::InvalidInput {
+                field: "fluid_area",
+                value: fluid_area.to_string(),
+                expected: "finite and > 0",
+            });
+        }
+        let idx = *self
+            .area_indices
+            .last()
+            .expect("every vesicle has a fluid area");
+        let old = self.problem.constraints()[idx].target;
+        self.problem.set_target(idx, fluid_area)?;
+        self.total_area += fluid_area - old;
+        self.set_reduced_volume(reduced_volume)
+    }
+
     /// Number of area constraints (1 for a fluid vesicle, 2 with a solid).
     pub fn area_constraints(&self) -> usize {
         self.area_indices.len()

@@ -10,7 +10,7 @@ use minimize::{relax_composite, Protocol, Relaxation};
 /// curvature (angle deficits over solid-interior vertices) is far below that of a
 /// spherical cap of the same area, φs·4π (Gauss–Bonnet), because the curvature is
 /// expelled into the fluid boundary layer.
-fn assert_converged_minimum(r: &Relaxation, phi_s: f64, what: &str) {
+fn assert_converged_minimum(r: &Relaxation, phi_s: f64, k_fraction: f64, what: &str) {
     let s = &r.outcome.state;
     assert!(s.step < 1e-9, "{what}: Newton step {:e}", s.step);
     assert!(
@@ -26,7 +26,7 @@ fn assert_converged_minimum(r: &Relaxation, phi_s: f64, what: &str) {
     let cap = phi_s * 4.0 * std::f64::consts::PI;
     let k = r.report.solid_gaussian_curvature;
     assert!(
-        k.abs() < 0.1 * cap,
+        k.abs() < k_fraction * cap,
         "{what}: solid Gaussian curvature {k} vs cap {cap}"
     );
     assert!(r.report.energy_over_8pi_b.is_finite());
@@ -35,24 +35,45 @@ fn assert_converged_minimum(r: &Relaxation, phi_s: f64, what: &str) {
 
 #[test]
 fn small_composite_vesicle_converges_at_t_over_r_1e3_then_1e4() {
+    // The paper's reduced-volume range, from the default two-cap start.
     let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
-    // The flat solid makes the initial mesh's v̄ ≈ 0.77; ramp a little above it.
+    let target = 0.99;
+    let protocol = Protocol::new(spec, 1e-3, 0.4, target);
+    let mut r = relax_composite(&protocol, &mut |_| {}).unwrap();
+    assert!((r.report.reduced_volume - target).abs() < 1e-9);
+    // At t/R = 1e-3 the solid still keeps a sixth of a cap's curvature at v̄ = 0.99
+    // (measured 0.165 of 1.005); a ten times thinner solid expels most of it.
+    assert_converged_minimum(&r, 0.08, 0.25, "t/R = 1e-3");
+    let (e3, k3) = (
+        r.report.energy_over_8pi_b,
+        r.report.solid_gaussian_curvature,
+    );
+    r.stiffen(&protocol, 1e-4, &mut |_| {}).unwrap();
+    assert_converged_minimum(&r, 0.08, 0.1, "t/R = 1e-4");
+    assert!(
+        r.report.solid_gaussian_curvature.abs() < 0.5 * k3.abs(),
+        "K {k3} -> {}",
+        r.report.solid_gaussian_curvature
+    );
+    // A stiffer solid cannot lower the minimum much: the strain is already tiny.
+    let e4 = r.report.energy_over_8pi_b;
+    assert!((e4 - e3).abs() < 0.05 * e3, "E/8πB {e3} -> {e4}");
+    assert!(r.young_modulus > 0.99e8);
+}
+
+#[test]
+fn the_papers_flat_top_start_also_converges() {
+    // SI section 4's start: the mesh as generated (v̄ ≈ 0.77), v̄ ramped up from there.
+    let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
     let v0 = mesh::composite_vesicle(&spec)
         .unwrap()
         .surface
         .reduced_volume();
     let target = v0 + 0.02;
-    let protocol = Protocol::new(spec, 1e-3, 0.4, target);
-    let mut r = relax_composite(&protocol, &mut |_| {}).unwrap();
+    let protocol = Protocol::new(spec, 1e-3, 0.4, target).with_start(minimize::Start::FlatTop);
+    let r = relax_composite(&protocol, &mut |_| {}).unwrap();
     assert!((r.report.reduced_volume - target).abs() < 1e-9);
-    assert_converged_minimum(&r, 0.08, "t/R = 1e-3");
-    let e3 = r.report.energy_over_8pi_b;
-    r.stiffen(&protocol, 1e-4, &mut |_| {}).unwrap();
-    assert_converged_minimum(&r, 0.08, "t/R = 1e-4");
-    // A stiffer solid cannot lower the minimum much: the strain is already tiny.
-    let e4 = r.report.energy_over_8pi_b;
-    assert!((e4 - e3).abs() < 0.05 * e3, "E/8πB {e3} -> {e4}");
-    assert!(r.young_modulus > 0.99e8);
+    assert_converged_minimum(&r, 0.08, 0.1, "flat-top start, t/R = 1e-3");
 }
 
 #[test]
