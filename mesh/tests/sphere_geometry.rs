@@ -275,3 +275,52 @@ fn invalid_meshes_are_rejected_with_named_errors() {
         Err(MeshError::NonFinitePosition { vertex: 0, .. })
     ));
 }
+
+/// Why star_perp cannot converge pointwise on an icosphere (issue 4's third acceptance
+/// item), derived: at a vertex whose star is a regular n-gon of radius ρ, depth δ below
+/// the apex, the area gradient along the axis is |F| = n tan(π/n) δ and the volume
+/// gradient is |N| = (n/6) ρ² sin(2π/n) (to leading order in ρ/R), so
+/// h = ½ F·N/N·N = 3δ / (2ρ² cos²(π/n)). On a sphere δ = ρ²/(2R), hence
+/// h R → 3 / (4 cos²(π/n)): exactly 1 for n = 6, and 1.1459 for n = 5 — a fixed
+/// 14.6 % excess at the 12 valence-5 vertices of every icosphere, however fine. The
+/// test checks that the valence-5 values converge to this limit (and not to 1) at
+/// second order, while the cotangent curvature is exactly 1/R there.
+#[test]
+fn star_perp_at_valence_five_converges_to_the_derived_limit_not_to_one_over_r() {
+    let limit = 3.0 / (4.0 * (PI / 5.0).cos().powi(2));
+    assert!((limit - 1.1459).abs() < 1e-4);
+    let mut h = vec![];
+    let mut err_limit = vec![];
+    let mut err_cot = vec![];
+    for k in 2..=6 {
+        let s = icosphere(k).unwrap();
+        h.push(mean_edge(&s));
+        let hs = s.mean_curvature_star_perp();
+        let hc = s.mean_curvature_cotangent();
+        let five: Vec<usize> = (0..s.n_vertices())
+            .filter(|&v| s.topology().ring(v).len() == 5)
+            .collect();
+        assert_eq!(five.len(), 12);
+        err_limit.push(
+            five.iter()
+                .map(|&v| (hs[v] - limit).abs())
+                .fold(0.0, f64::max),
+        );
+        err_cot.push(
+            five.iter()
+                .map(|&v| (hc[v] - 1.0).abs())
+                .fold(0.0, f64::max),
+        );
+    }
+    let p = convergence_order(&h, &err_limit);
+    assert!(
+        (p - 2.0).abs() < 0.2,
+        "order to the limit {p}: {err_limit:?}"
+    );
+    assert!(*err_limit.last().unwrap() < 1e-3, "{err_limit:?}");
+    // The cotangent formula is exact at a regular star on a sphere (to rounding).
+    assert!(
+        err_cot.iter().all(|e| *e < 1e-12),
+        "cotangent at valence 5: {err_cot:?}"
+    );
+}
