@@ -85,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     println!(
-        "facets {} total iterations {} {:.2}s final step {:.2e} gradient {:.2e} constraints {:.1e} lowest {:?}\n{:?}",
+        "facets {} total iterations {} {:.2}s final step {:.2e} gradient {:.2e} constraints {:.1e} lowest {:?} (full space {:?})\n{:?}",
         r.mesh.surface.n_facets(),
         r.iterations,
         r.seconds,
@@ -93,6 +93,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         r.outcome.state.gradient,
         r.outcome.state.constraint_residual,
         r.outcome.lowest_eigenvalue,
+        r.full_space_lowest_eigenvalue,
         r.report
     );
     if verbose {

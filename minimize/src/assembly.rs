@@ -56,6 +56,8 @@ struct FrameMap {
     /// For each full entry between different vertices: start of its k\_u·k\_w reduced slots.
     entry_ptr: Vec<usize>,
     entry_slots: Vec<usize>,
+    /// 2 where a full off-diagonal entry lands on a reduced diagonal, else 1.
+    entry_factor: Vec<f64>,
     /// Lower-triangle reduced slots of each vertex's own block (k(k+1)/2 each).
     block_ptr: Vec<usize>,
     block_slots: Vec<usize>,
@@ -117,7 +119,7 @@ impl Assembly {
         let (pattern, metric, frames) = match problem.step_frames() {
             None => (pattern, metric, None),
             Some(f) => {
-                let (p, fm) = FrameMap::new(f.dims(), pattern, metric, dim)?;
+                let (p, fm) = FrameMap::new(f.dims(), f.owners(), pattern, metric, dim)?;
                 let m = vec![0.0; p.n()];
                 (p, m, Some(fm))
             }
@@ -142,13 +144,14 @@ impl Assembly {
             return;
         };
         sf.frames(x, &mut fm.b);
+        self.metric.fill(0.0);
         for (v, &k) in fm.dims.iter().enumerate() {
             for p in 0..k {
                 let mut m = 0.0;
                 for a in 0..3 {
                     m += fm.b[v][3 * p + a].powi(2) * fm.full_metric[3 * v + a];
                 }
-                self.metric[fm.offsets[v] + p] = m;
+                self.metric[fm.offsets[v] + p] += m;
             }
         }
     }
@@ -178,14 +181,17 @@ impl Assembly {
     /// out = Tᵀ full (full gradient → reduced).
     fn gather(&self, full: &[f64], out: &mut [f64], scale: f64, add: bool) {
         if let Some(fm) = &self.frames {
+            if !add {
+                out.fill(0.0);
+            }
+            // Members of an orbit add into their representative's coordinates.
             for (v, &k) in fm.dims.iter().enumerate() {
                 for p in 0..k {
                     let mut s = 0.0;
                     for a in 0..3 {
                         s += fm.b[v][3 * p + a] * full[3 * v + a];
                     }
-                    let o = &mut out[fm.offsets[v] + p];
-                    *o = if add { *o + scale * s } else { scale * s };
+                    out[fm.offsets[v] + p] += scale * s;
                 }
             }
             return;
@@ -297,6 +303,7 @@ impl Assembly {
 impl FrameMap {
     fn new(
         dims: Vec<usize>,
+        owners: Option<Vec<u32>>,
         full_pattern: SymmetricPattern,
         full_metric: Vec<f64>,
         dim: usize,
@@ -315,11 +322,34 @@ impl FrameMap {
                 expected: "0 to 3",
             });
         }
-        let mut offsets = Vec::with_capacity(dims.len());
+        let owners: Vec<usize> = match owners {
+            Some(o) => o.into_iter().map(|v| v as usize).collect(),
+            None => (0..dims.len()).collect(),
+        };
+        if owners.len() != dims.len()
+            || owners
+                .iter()
+                .enumerate()
+                .any(|(v, &r)| r >= dims.len() || owners[r] != r || dims[r] != dims[v])
+        {
+            return Err(MinimizeError::InvalidInput {
+                field: "step frame owners",
+                value: format!("{} entries", owners.len()),
+                expected: "one per vertex; each a representative (owner of itself) with the same frame dimension",
+            });
+        }
+        // Reduced coordinates exist for representatives only; the other members of an
+        // orbit write into their representative's.
+        let mut offsets = vec![0; dims.len()];
         let mut n = 0;
-        for &k in &dims {
-            offsets.push(n);
-            n += k;
+        for (v, &k) in dims.iter().enumerate() {
+            if owners[v] == v {
+                offsets[v] = n;
+                n += k;
+            }
+        }
+        for v in 0..dims.len() {
+            offsets[v] = offsets[owners[v]];
         }
         let (cp, ri) = (full_pattern.col_ptr(), full_pattern.row_idx());
         let mut pairs = Vec::new();
@@ -336,16 +366,20 @@ impl FrameMap {
         let pattern = SymmetricPattern::new(n, pairs.into_iter());
         let mut entry_ptr = vec![0];
         let mut entry_slots = Vec::new();
+        let mut entry_factor = Vec::new();
         for c in 0..dim {
             for &r in &ri[cp[c]..cp[c + 1]] {
                 let (u, w) = (r / 3, c / 3);
                 if u != w {
                     for p in 0..dims[u] {
                         for q in 0..dims[w] {
-                            let slot = pattern
-                                .slot(offsets[u] + p, offsets[w] + q)
-                                .expect("reduced pair in pattern");
+                            let (i, j) = (offsets[u] + p, offsets[w] + q);
+                            let slot = pattern.slot(i, j).expect("reduced pair in pattern");
                             entry_slots.push(slot);
+                            // A full off-diagonal entry stands for (r, c) and (c, r);
+                            // landing on a reduced diagonal (two members of one orbit)
+                            // both halves add to it.
+                            entry_factor.push(if i == j { 2.0 } else { 1.0 });
                         }
                     }
                 }
@@ -383,6 +417,7 @@ impl FrameMap {
                 full_metric,
                 entry_ptr,
                 entry_slots,
+                entry_factor,
                 block_ptr,
                 block_slots,
                 blocks: vec![[0.0; 9]; nv],
@@ -407,12 +442,15 @@ impl FrameMap {
                         blk[3 * b + a] += h;
                     }
                 } else {
-                    let slots = &self.entry_slots[self.entry_ptr[e]..self.entry_ptr[e + 1]];
+                    let range = self.entry_ptr[e]..self.entry_ptr[e + 1];
+                    let slots = &self.entry_slots[range.clone()];
+                    let factors = &self.entry_factor[range];
                     let (bu, bw) = (&self.b[u], &self.b[w]);
                     let kw = self.dims[w];
                     for p in 0..self.dims[u] {
                         for q in 0..kw {
-                            values[slots[p * kw + q]] += h * bu[3 * p + a] * bw[3 * q + b];
+                            let k = p * kw + q;
+                            values[slots[k]] += factors[k] * h * bu[3 * p + a] * bw[3 * q + b];
                         }
                     }
                 }

@@ -64,6 +64,13 @@ pub trait StepFrames: Send + Sync {
     /// Frames at `x`: `out[v]` holds the directions of vertex v as columns
     /// (`out[v][3p..3p+3]` is direction p).
     fn frames(&self, x: &[f64], out: &mut [[f64; 9]]);
+    /// The vertex whose reduced directions each vertex shares (`None`: every vertex
+    /// its own). With a symmetry, each orbit moves with one representative
+    /// (`owners[r] == r`); the other members' frames are the representative's
+    /// directions mapped by the symmetry, with the same number of columns.
+    fn owners(&self) -> Option<Vec<u32>> {
+        None
+    }
 }
 
 impl std::fmt::Debug for Problem {

@@ -113,6 +113,10 @@ pub struct Protocol {
     pub rounds: usize,
     /// Starting shape; default [`Start::TwoCaps`].
     pub start: Start,
+    /// Step mode: [`StepMode::NormalFluidMirrored`] by default (the composite mesh is
+    /// mirror symmetric; a quarter of the unknowns, and no soft bending-direction
+    /// mode at α = 1), [`StepMode::NormalFluid`] for the full space.
+    pub step_mode: StepMode,
 }
 
 impl Protocol {
@@ -145,6 +149,7 @@ impl Protocol {
             },
             rounds: 5,
             start: Start::TwoCaps,
+            step_mode: StepMode::NormalFluidMirrored,
         }
     }
 
@@ -244,8 +249,12 @@ pub struct Relaxation {
     pub mesh: CompositeMesh,
     /// The problem at the current Y and v̄ (for reports, saddle checks, jiggles).
     pub problem: VesicleProblem,
-    /// The final run's outcome (converged state, lowest eigenvalue, history).
+    /// The final run's outcome (converged state, lowest eigenvalue in the step mode's
+    /// space, history).
     pub outcome: Outcome,
+    /// The lowest constrained eigenvalue in the full (unsymmetrised) space, when the
+    /// run was symmetry-reduced and its saddle check ran.
+    pub full_space_lowest_eigenvalue: Option<f64>,
     /// Energies and geometry of the converged state.
     pub report: VesicleReport,
     /// The Young modulus of the converged state.
@@ -427,6 +436,18 @@ impl Continuation<'_> {
     }
 }
 
+/// The full-space saddle check of a symmetry-reduced final state (None otherwise).
+fn full_space_check(
+    problem: &VesicleProblem,
+    settings: &Settings,
+    outcome: &Outcome,
+) -> Result<Option<f64>, MinimizeError> {
+    if problem.step_mode() != StepMode::NormalFluidMirrored || !settings.saddle_check {
+        return Ok(None);
+    }
+    problem.full_space_lowest_eigenvalue(&outcome.state.x, &outcome.state.multipliers)
+}
+
 fn young_of(thickness_over_radius: f64) -> Result<f64, MinimizeError> {
     elastic::young_from_thickness(1.0, 1.0, thickness_over_radius).map_err(|e| {
         MinimizeError::InvalidInput {
@@ -486,7 +507,7 @@ pub fn relax_composite(
         &mesh.reference_positions,
         &params,
         v0.min(1.0),
-        StepMode::NormalFluid,
+        protocol.step_mode,
     )?;
     // The areas of the generated mesh define the problem (φs exact, A = 4π).
     let fluid_area = mesh.surface.region_area(mesh::Region::Fluid);
@@ -506,10 +527,12 @@ pub fn relax_composite(
     let outcome = c.finish(observer)?;
     let (stages, iterations) = (c.stages, c.iterations);
     let report = problem.report(&outcome.state.x)?;
+    let full_space_lowest_eigenvalue = full_space_check(&problem, &protocol.settings, &outcome)?;
     Ok(Relaxation {
         mesh,
         problem,
         outcome,
+        full_space_lowest_eigenvalue,
         report,
         young_modulus: young,
         stages,
@@ -558,6 +581,8 @@ impl Relaxation {
         self.seconds += start.elapsed().as_secs_f64();
         let outcome = result?;
         self.report = self.problem.report(&outcome.state.x)?;
+        self.full_space_lowest_eigenvalue =
+            full_space_check(&self.problem, &protocol.settings, &outcome)?;
         self.outcome = outcome;
         self.young_modulus = young;
         Ok(())

@@ -51,6 +51,205 @@ pub enum StepMode {
     /// six linear constraints. Combine with [`VesicleProblem::tangential_average`]
     /// between runs (Surface Evolver's `V`).
     NormalFluid,
+    /// [`StepMode::NormalFluid`] restricted to shapes symmetric under the two mirror
+    /// planes x = 0 and y = 0 ([`MirrorFrames`]; the composite mesh is built with
+    /// them): every orbit of up to four vertices moves with one representative, a
+    /// quarter of the unknowns. Symmetry fixes the rigid motions except the
+    /// translation along z, which one linear constraint holds. It removes the soft
+    /// mode that rotates a bent circular domain's bending direction (α = 1: the
+    /// energy depends on that direction only through the mesh, measured lowest
+    /// eigenvalue 10⁻³ at Y = 10⁴, and Newton creeps along the curved valley for
+    /// hundreds of iterations); a minimum of the reduced problem is a critical point
+    /// of the full one (symmetric criticality), and the full-space saddle check
+    /// ([`VesicleProblem::full_space_lowest_eigenvalue`]) tells whether it is a
+    /// minimum there too.
+    NormalFluidMirrored,
+}
+
+/// The D2 mirror symmetry (x → −x, y → −y) of a mesh, found from its positions.
+#[derive(Debug, Clone)]
+pub struct MirrorSymmetry {
+    owner: Vec<u32>,
+    signs: Vec<[f64; 2]>,
+    on_x_plane: Vec<bool>,
+    on_y_plane: Vec<bool>,
+}
+
+impl MirrorSymmetry {
+    /// Finds each vertex's mirror images to within `tol`; an error if some vertex has
+    /// none (the mesh is not mirror symmetric).
+    ///
+    /// ```
+    /// let s = mesh::icosphere(2).unwrap();
+    /// let m = minimize::vesicle::MirrorSymmetry::detect(s.positions(), 1e-9);
+    /// // The icosphere's vertices are not symmetric under both coordinate mirrors.
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.4, 0.04, 600)).unwrap();
+    /// let m = minimize::vesicle::MirrorSymmetry::detect(c.surface.positions(), 1e-9).unwrap();
+    /// assert!(m.representatives() * 4 >= c.surface.n_vertices());
+    /// ```
+    pub fn detect(positions: &[Vector3<f64>], tol: f64) -> Result<Self, MinimizeError> {
+        use std::collections::HashMap;
+        let cell = (tol * 10.0).max(1e-12);
+        let key = |p: &Vector3<f64>| {
+            (
+                (p.x / cell).round() as i64,
+                (p.y / cell).round() as i64,
+                (p.z / cell).round() as i64,
+            )
+        };
+        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
+        for (v, p) in positions.iter().enumerate() {
+            grid.entry(key(p)).or_default().push(v as u32);
+        }
+        let find = |q: Vector3<f64>| -> Option<u32> {
+            let (a, b, c) = key(&q);
+            let mut best: Option<(f64, u32)> = None;
+            for da in -1..=1 {
+                for db in -1..=1 {
+                    for dc in -1..=1 {
+                        if let Some(list) = grid.get(&(a + da, b + db, c + dc)) {
+                            for &v in list {
+                                let d = (positions[v as usize] - q).norm();
+                                if d <= tol && best.is_none_or(|(bd, _)| d < bd) {
+                                    best = Some((d, v));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            best.map(|(_, v)| v)
+        };
+        let n = positions.len();
+        let mut images = Vec::with_capacity(n);
+        for (v, p) in positions.iter().enumerate() {
+            let mx = find(Vector3::new(-p.x, p.y, p.z));
+            let my = find(Vector3::new(p.x, -p.y, p.z));
+            let mxy = find(Vector3::new(-p.x, -p.y, p.z));
+            match (mx, my, mxy) {
+                (Some(a), Some(b), Some(c)) => images.push([a, b, c]),
+                _ => {
+                    return Err(MinimizeError::InvalidInput {
+                        field: "mirror symmetry",
+                        value: format!(
+                            "vertex {v} at ({:.6}, {:.6}, {:.6}) has no mirror image",
+                            p.x, p.y, p.z
+                        ),
+                        expected: "a mesh symmetric under x -> -x and y -> -y",
+                    })
+                }
+            }
+        }
+        let mut owner = vec![0u32; n];
+        let mut signs = vec![[1.0, 1.0]; n];
+        for v in 0..n {
+            let [a, b, c] = images[v];
+            let r = (v as u32).min(a).min(b).min(c);
+            owner[v] = r;
+            let [ra, rb, rc] = images[r as usize];
+            signs[v] = if v as u32 == r {
+                [1.0, 1.0]
+            } else if v as u32 == ra {
+                [-1.0, 1.0]
+            } else if v as u32 == rb {
+                [1.0, -1.0]
+            } else if v as u32 == rc {
+                [-1.0, -1.0]
+            } else {
+                return Err(MinimizeError::InvalidInput {
+                    field: "mirror symmetry",
+                    value: format!("vertex {v}: images not closed under the group"),
+                    expected: "a mesh symmetric under x -> -x and y -> -y",
+                });
+            };
+        }
+        let on_x_plane = (0..n).map(|v| images[v][0] == v as u32).collect();
+        let on_y_plane = (0..n).map(|v| images[v][1] == v as u32).collect();
+        Ok(Self {
+            owner,
+            signs,
+            on_x_plane,
+            on_y_plane,
+        })
+    }
+
+    /// Number of orbits (reduced vertices).
+    pub fn representatives(&self) -> usize {
+        self.owner
+            .iter()
+            .enumerate()
+            .filter(|(v, r)| **r as usize == *v)
+            .count()
+    }
+}
+
+/// [`NormalFrames`] on the mirror-symmetric subspace (see
+/// [`StepMode::NormalFluidMirrored`]): representatives keep their directions
+/// restricted to the mirror planes they lie on; every other vertex moves with its
+/// representative, mirrored.
+pub struct MirrorFrames {
+    inner: NormalFrames,
+    symmetry: MirrorSymmetry,
+}
+
+impl MirrorFrames {
+    fn rep_columns(&self, v: usize, inner: &[f64; 9]) -> (usize, [f64; 9]) {
+        let (ox, oy) = (self.symmetry.on_x_plane[v], self.symmetry.on_y_plane[v]);
+        let mut out = [0.0; 9];
+        if self.inner.fluid[v] {
+            let mut n = Vector3::new(inner[0], inner[1], inner[2]);
+            if ox {
+                n.x = 0.0;
+            }
+            if oy {
+                n.y = 0.0;
+            }
+            let n = n.normalize();
+            out[..3].copy_from_slice(&[n.x, n.y, n.z]);
+            return (1, out);
+        }
+        let mut k = 0;
+        for (axis, skip) in [(0, ox), (1, oy), (2, false)] {
+            if !skip {
+                out[3 * k + axis] = 1.0;
+                k += 1;
+            }
+        }
+        (k, out)
+    }
+}
+
+impl StepFrames for MirrorFrames {
+    fn dims(&self) -> Vec<usize> {
+        let id = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        (0..self.inner.fluid.len())
+            .map(|v| self.rep_columns(self.symmetry.owner[v] as usize, &id).0)
+            .collect()
+    }
+    fn frames(&self, x: &[f64], out: &mut [[f64; 9]]) {
+        self.inner.frames(x, out);
+        let n = out.len();
+        for (v, o) in out.iter_mut().enumerate() {
+            if self.symmetry.owner[v] as usize == v {
+                *o = self.rep_columns(v, o).1;
+            }
+        }
+        for v in 0..n {
+            let r = self.symmetry.owner[v] as usize;
+            if r != v {
+                let [sx, sy] = self.symmetry.signs[v];
+                let mut b = out[r];
+                for p in 0..3 {
+                    b[3 * p] *= sx;
+                    b[3 * p + 1] *= sy;
+                }
+                out[v] = b;
+            }
+        }
+    }
+    fn owners(&self) -> Option<Vec<u32>> {
+        Some(self.symmetry.owner.clone())
+    }
 }
 
 /// Normal-only frames on fluid vertices (area-weighted vertex normal), full frames elsewhere.
@@ -233,6 +432,9 @@ pub struct VesicleProblem {
     volume_index: usize,
     area_indices: Vec<usize>,
     total_area: f64,
+    reference: Vec<Vector3<f64>>,
+    parameters: Parameters,
+    mode: StepMode,
 }
 
 impl std::fmt::Debug for VesicleProblem {
@@ -358,6 +560,33 @@ impl VesicleProblem {
         problem.add_term("fold guard", Box::new(FoldGuard::new(surface)), 0.0)?;
         match mode {
             StepMode::FullCoordinates => problem.fix(&rigid_body_gauge(&x, 3)?)?,
+            StepMode::NormalFluidMirrored => {
+                let symmetry = MirrorSymmetry::detect(surface.positions(), 1e-9)?;
+                // Symmetry leaves only the translation along z.
+                let z: Vec<f64> = (0..3 * n)
+                    .map(|i| if i % 3 == 2 { 1.0 } else { 0.0 })
+                    .collect();
+                let target: f64 = x.iter().skip(2).step_by(3).sum();
+                let xmax = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
+                problem.add_constraint_with_scale(
+                    "z gauge",
+                    Box::new(crate::LinearFunction(z)),
+                    target,
+                    n as f64 * xmax,
+                )?;
+                let fluid = surface
+                    .vertex_classes()
+                    .iter()
+                    .map(|c| *c == VertexClass::Fluid)
+                    .collect();
+                problem.set_step_frames(Box::new(MirrorFrames {
+                    inner: NormalFrames {
+                        triangles: surface.triangles().to_vec(),
+                        fluid,
+                    },
+                    symmetry,
+                }))?;
+            }
             StepMode::NormalFluid => {
                 for (f, t, scale) in rigid_body_constraints(&x)? {
                     problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
@@ -386,7 +615,57 @@ impl VesicleProblem {
             volume_index,
             area_indices,
             total_area,
+            reference: reference.to_vec(),
+            parameters: *p,
+            mode,
         })
+    }
+
+    /// The step mode the problem was built with.
+    pub fn step_mode(&self) -> StepMode {
+        self.mode
+    }
+
+    /// The lowest eigenvalue of the constrained Hessian of the Lagrangian at `x` in
+    /// the *full* space of normal-only fluid steps (no symmetry), rigid motions held:
+    /// the saddle check of a state found in a symmetry-reduced space
+    /// ([`StepMode::NormalFluidMirrored`]). `multipliers` are that run's; their
+    /// area and volume entries are reused (the gauge multipliers vanish at a critical
+    /// point).
+    pub fn full_space_lowest_eigenvalue(
+        &self,
+        x: &[f64],
+        multipliers: &[f64],
+    ) -> Result<Option<f64>, MinimizeError> {
+        let mut surface = self.surface.clone();
+        let positions: Vec<Vector3<f64>> = x
+            .chunks(3)
+            .map(|p| Vector3::new(p[0], p[1], p[2]))
+            .collect();
+        surface
+            .set_positions(&positions)
+            .map_err(|e| MinimizeError::Mesh {
+                reason: e.to_string(),
+            })?;
+        let mut full = Self::with_step_mode(
+            &surface,
+            &self.reference,
+            &self.parameters,
+            0.5,
+            StepMode::NormalFluid,
+        )?;
+        let mut nu = vec![0.0; full.problem.constraints().len()];
+        for &i in self.area_indices.iter().chain([&self.volume_index]) {
+            full.problem
+                .set_target(i, self.problem.constraints()[i].target)?;
+            nu[i] = multipliers.get(i).copied().unwrap_or(0.0);
+        }
+        if let Some((idx, _)) = self.strain {
+            full.set_young_modulus(self.problem.terms()[idx].weight)?;
+        }
+        let mut solver = crate::Minimizer::new(&full.problem, crate::Settings::default())?;
+        let pairs = solver.lowest_eigenpairs(&full.problem, x, &nu, 1)?;
+        Ok(pairs.first().map(|p| p.0))
     }
 
     /// Sets Y (stiffness continuation); no effect on a fluid vesicle.

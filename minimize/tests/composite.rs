@@ -90,3 +90,28 @@ fn bad_protocol_inputs_are_typed_errors() {
     let e = relax_composite(&Protocol::new(bad_mesh, 1e-3, 0.4, 0.9), &mut |_| {}).unwrap_err();
     assert!(matches!(e, minimize::MinimizeError::Mesh { .. }), "{e}");
 }
+
+#[test]
+fn mirror_reduced_relaxation_matches_the_full_space_one() {
+    // Issue 6 item 6: the symmetry-reduced problem (a quarter of the unknowns) gives
+    // the same minimum as the full mesh when the minimum is symmetric, and the full
+    // space's saddle check confirms it is a minimum there.
+    let spec = mesh::CompositeSpec::new(1.4, 0.08, 600);
+    let mirrored = Protocol::new(spec.clone(), 1e-3, 0.4, 0.99);
+    let mut full = mirrored.clone();
+    full.step_mode = minimize::StepMode::NormalFluid;
+    let a = relax_composite(&mirrored, &mut |_| {}).unwrap();
+    let b = relax_composite(&full, &mut |_| {}).unwrap();
+    assert_converged_minimum(&a, 0.08, 0.25, "mirrored");
+    assert_converged_minimum(&b, 0.08, 0.25, "full");
+    let (ea, eb) = (a.report.energy_over_8pi_b, b.report.energy_over_8pi_b);
+    // Both reach the 1e-9 step; the energies differ by the path-dependent tangential
+    // spacing of the fluid vertices (normal-only steps, re-averaged between rounds):
+    // measured 2e-7 relative, far below the discretisation error (~1e-3).
+    assert!((ea - eb).abs() < 1e-5 * eb, "mirrored {ea} vs full {eb}");
+    let lowest = a
+        .full_space_lowest_eigenvalue
+        .expect("full-space check ran");
+    assert!(lowest > 0.0, "full-space lowest eigenvalue {lowest}");
+    assert!(b.full_space_lowest_eigenvalue.is_none());
+}

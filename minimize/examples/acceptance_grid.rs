@@ -1,0 +1,67 @@
+//! Issue 6's acceptance grid: α ∈ {1.0, 1.4, 2.1, 3.5} × φs ∈ {0.02, 0.08} ×
+//! v̄ ∈ {0.985, 0.995} at t/R = 10⁻⁴ and about 10⁴ facets, one point after another,
+//! one Markdown table row per point (and the peak resident memory of the process).
+//!
+//! `cargo run --release -p minimize --example acceptance_grid -- [target_facets] [t_over_r] [points]`
+//!
+//! `points` is an optional comma-separated subset of `alpha:phi_s:v` triples.
+
+use minimize::{relax_composite, Protocol};
+
+/// Peak resident set size of this process in MiB (Linux `VmHWM`), if known.
+fn peak_mib() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let target: usize = args.get(1).map_or(Ok(2500), |s| s.parse())?;
+    let t_over_r: f64 = args.get(2).map_or(Ok(1e-4), |s| s.parse())?;
+    let mut points = Vec::new();
+    if let Some(list) = args.get(3) {
+        for p in list.split(',') {
+            let v: Vec<f64> = p.split(':').map(str::parse).collect::<Result<_, _>>()?;
+            if v.len() != 3 {
+                return Err(format!("point `{p}`: expected alpha:phi_s:v").into());
+            }
+            points.push((v[0], v[1], v[2]));
+        }
+    } else {
+        for alpha in [1.0, 1.4, 2.1, 3.5] {
+            for phi in [0.02, 0.08] {
+                for v in [0.985, 0.995] {
+                    points.push((alpha, phi, v));
+                }
+            }
+        }
+    }
+    println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue | solid K | iterations | seconds | peak MiB |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for (alpha, phi, v) in points {
+        let protocol = Protocol::new(
+            mesh::CompositeSpec::new(alpha, phi, target),
+            t_over_r,
+            0.4,
+            v,
+        );
+        match relax_composite(&protocol, &mut |_| {}) {
+            Ok(r) => println!(
+                "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.3e} | {:.4} | {} | {:.1} | {:.0} |",
+                r.mesh.surface.n_facets(),
+                r.report.energy_over_8pi_b,
+                r.outcome.state.step,
+                r.outcome.state.constraint_residual,
+                r.outcome.lowest_eigenvalue.unwrap_or(f64::NAN),
+                r.report.solid_gaussian_curvature,
+                r.iterations,
+                r.seconds,
+                peak_mib().unwrap_or(f64::NAN)
+            ),
+            Err(e) => println!("| {alpha} | {phi} | {v} | – | failed: {e} | | | | | | | |"),
+        }
+    }
+    Ok(())
+}
