@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue | solid K | iterations | seconds | peak MiB |");
+    println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue (reduced / full space) | solid K | iterations | seconds | peak MiB |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (alpha, phi, v) in points {
         let protocol = Protocol::new(
@@ -49,12 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         match relax_composite(&protocol, &mut |_| {}) {
             Ok(r) => println!(
-                "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.3e} | {:.4} | {} | {:.1} | {:.0} |",
+                "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.2e} / {:.2e} | {:.4} | {} | {:.1} | {:.0} |",
                 r.mesh.surface.n_facets(),
                 r.report.energy_over_8pi_b,
                 r.outcome.state.step,
                 r.outcome.state.constraint_residual,
                 r.outcome.lowest_eigenvalue.unwrap_or(f64::NAN),
+                r.full_space_lowest_eigenvalue.unwrap_or(f64::NAN),
                 r.report.solid_gaussian_curvature,
                 r.iterations,
                 r.seconds,
