@@ -1,6 +1,7 @@
 //! `cargo xtask reproduce-figures`: the paper's figures as data (CSV) and images (SVG, PNG), and REPORT.md.
 
 mod mesh_figures;
+pub(crate) mod morphology_figures;
 mod phase_figures;
 mod tension_figures;
 
@@ -19,6 +20,10 @@ pub const FIGURES: &[&str] = &[
     "fig5",
     "fig2",
     "figS5",
+    "fig3",
+    "fig4",
+    "figS3",
+    "figS4",
     "work-precision",
     "evolver",
 ];
@@ -30,16 +35,20 @@ pub struct Options {
     pub out: PathBuf,
     /// Figures to produce (all if empty).
     pub only: Vec<String>,
+    /// The paper's resolution and grids (`--full`) instead of the quick default profile.
+    pub full: bool,
 }
 
 impl Options {
-    /// Parses `[--out DIR] [--only a,b]`.
+    /// Parses `[--out DIR] [--only a,b] [--full]`.
     pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
         let mut out = PathBuf::from("figures");
         let mut only = Vec::new();
+        let mut full = false;
         let mut it = args.iter();
         while let Some(a) = it.next() {
             match a.as_str() {
+                "--full" => full = true,
                 "--out" => {
                     out = PathBuf::from(
                         it.next()
@@ -62,12 +71,12 @@ impl Options {
                 }
                 other => {
                     return Err(XtaskError::Usage(format!(
-                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST)"
+                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST, --full)"
                     )))
                 }
             }
         }
-        Ok(Self { out, only })
+        Ok(Self { out, only, full })
     }
 
     fn wants(&self, fig: &str) -> bool {
@@ -115,6 +124,40 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
         eprintln!("[figS5] composite-vesicle meshes");
         mesh_figures::fig_s5(opts, &mut report)?;
         report.timing("figS5: composite meshes", t.elapsed().as_secs_f64());
+    }
+    // Figures 3, 4 and S4 share one sweep; it runs only if one of them is requested.
+    if opts.wants("fig3") || opts.wants("fig4") || opts.wants("figS4") {
+        eprintln!("[fig3] energy sweep over (α, φs, v̄)");
+        let sweep = morphology_figures::fig3_sweep(opts, &mut report)?;
+        if opts.wants("fig3") {
+            let t = Instant::now();
+            morphology_figures::fig3(opts, &sweep, &mut report)?;
+            report.timing(
+                "fig3: plot, convergence, trends, Legendre check",
+                t.elapsed().as_secs_f64(),
+            );
+        }
+        if opts.wants("fig4") {
+            let t = Instant::now();
+            eprintln!("[fig4] line energy and shape selection");
+            morphology_figures::fig4(opts, &sweep, &mut report)?;
+            report.timing("fig4: selection", t.elapsed().as_secs_f64());
+        }
+        if opts.wants("figS4") {
+            let t = Instant::now();
+            eprintln!("[figS4] state diagram over v̄ and R/(B/σ)");
+            morphology_figures::fig_s4(opts, &sweep, &mut report)?;
+            report.timing("figS4: state diagram", t.elapsed().as_secs_f64());
+        }
+    }
+    if opts.wants("figS3") {
+        let t = Instant::now();
+        eprintln!("[figS3] relaxed meshes coloured by curvature");
+        morphology_figures::fig_s3(opts, &mut report)?;
+        report.timing(
+            "figS3: two relaxations and rendering",
+            t.elapsed().as_secs_f64(),
+        );
     }
     if opts.wants("work-precision") {
         let t = Instant::now();

@@ -20,6 +20,7 @@
 
 mod membrane;
 mod phase_stage;
+mod sweep_stage;
 mod tension_stage;
 mod vesicle_stage;
 
@@ -31,6 +32,7 @@ use crate::error::XtaskError;
 
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
+pub use sweep_stage::{SelectionOutput, SelectionSection, SweepOutput, SweepSection};
 pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
 pub use vesicle_stage::{DomainSection, ElasticitySection, MeshSection, VesicleOutput};
 
@@ -57,6 +59,10 @@ pub struct Scene {
     pub mesh: Option<MeshSection>,
     /// Elastic constants of the solid.
     pub elasticity: Option<ElasticitySection>,
+    /// A resumable sweep of minimisations over (α, φs, v̄); its presence runs the sweep stage.
+    pub sweep: Option<SweepSection>,
+    /// Line-energy scales of the shape selection on the sweep's energies (needs `[sweep]`).
+    pub selection: Option<SelectionSection>,
 }
 
 /// A scene with the file it came from (for error messages and relative paths).
@@ -82,6 +88,12 @@ pub struct SceneOutput {
     /// The vesicle minimisation (`[domain]`, `[mesh]`, `[elasticity]` or `vesicle.reduced_volume`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vesicle: Option<VesicleOutput>,
+    /// The sweep (`[sweep]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepOutput>,
+    /// The shape selection (`[selection]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub selection: Option<Vec<SelectionOutput>>,
 }
 
 /// Reads and parses a scene file; schema errors carry the TOML line and column.
@@ -136,6 +148,13 @@ pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOu
             "needs a vesicle minimisation in the scene",
         ));
     }
+    if sc.selection.is_some() && sc.sweep.is_none() {
+        return Err(ctx.invalid(
+            "selection",
+            "given",
+            "selects among the energies of a sweep: add a `[sweep]` section",
+        ));
+    }
     let phase = match &loaded.scene.phase {
         Some(section) => Some(section.run(&ctx, &membrane)?),
         None => None,
@@ -170,10 +189,23 @@ pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOu
     } else {
         None
     };
+    let (sweep, selection) = match &sc.sweep {
+        Some(section) => {
+            let (s, sel) = sweep_stage::SweepInputs {
+                sweep: section,
+                selection: sc.selection.as_ref(),
+            }
+            .run(&ctx)?;
+            (Some(s), sel)
+        }
+        None => (None, None),
+    };
     Ok(SceneOutput {
         phase,
         tension,
         vesicle,
+        sweep,
+        selection,
     })
 }
 
@@ -253,6 +285,12 @@ pub fn summary(out: &SceneOutput) -> String {
             v.facets,
             v.seconds
         ));
+    }
+    if let Some(w) = &out.sweep {
+        s.push_str(&w.summary());
+    }
+    if let Some(sel) = &out.selection {
+        s.push_str(&sweep_stage::selection_summary(sel));
     }
     s
 }
