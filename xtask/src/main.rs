@@ -4,8 +4,10 @@
 //! - `reproduce-figures [--out DIR] [--only fig1c,...]`: the paper's figures, their data and REPORT.md.
 //! - `work-precision [--out DIR]`: error against run time of the tension solvers (markdown, CSV, plot).
 //! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
+//! - `compare-minimizer [--out DIR] [--points quick|paper|smoke]`: our minimiser and Surface Evolver's relaxation side by side.
 
 mod error;
+mod evolver_relax;
 mod figures;
 mod output;
 mod peers;
@@ -22,7 +24,8 @@ const USAGE: &str = "usage:
   cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
   cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]
   cargo xtask work-precision [--out DIR]
-  cargo xtask compare-evolver [--out DIR]";
+  cargo xtask compare-evolver [--out DIR]
+  cargo xtask compare-minimizer [--out DIR] [--points quick|paper|smoke]";
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -41,6 +44,7 @@ fn run(args: &[String]) -> Result<(), XtaskError> {
         "reproduce-figures" => figures::reproduce(&figures::Options::parse(rest)?),
         "work-precision" => peers::work_precision(&peers::out_dir(rest)?),
         "compare-evolver" => peers::compare_evolver(&peers::out_dir(rest)?),
+        "compare-minimizer" => evolver_relax::compare_minimizer(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

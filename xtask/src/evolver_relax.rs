@@ -1,0 +1,1168 @@
+//! `cargo xtask compare-minimizer`: our constrained Newton minimiser and Surface Evolver 2.70 side by
+//! side on the same composite-vesicle mesh and the same physics (issue 6, acceptance item 2 and
+//! "Benches and report").
+//!
+//! For every point (α, φs, v̄, t/R, mesh size) both programs start from the same positions, the
+//! two-cap embedding of the generated mesh at the target v̄
+//! ([`minimize::embedding::two_cap_embedding`]), with the solid's flat reference of the generated
+//! mesh (SI section 4, step 4). The physics is that of paper eqs M2–M3 and SI eqs S6A/S6B:
+//! star_perp bending with modulus B = 1 for solid and fluid, `linear_elastic` strain on the solid with
+//! Y = B/t², ν = 0.4, R = 1, at fixed A_solid, A_fluid (the generated mesh's areas, A = 4π) and
+//! V = v̄ A^{3/2}/√(36π). Our bending energy is 2B × Surface Evolver's
+//! `star_perp_sq_mean_curvature` (see `elastic`'s README), so the Evolver quantity gets modulus 2B and
+//! its `total_energy` is directly comparable with ours.
+//!
+//! Surface Evolver runs the paper's protocol (SI section 4 step 5 and Methods, "Energy
+//! minimization"): Y is ramped from 10⁴ by factors of √10 to its target; at every stage one vertex
+//! averaging `V` of the fluid (the solid's vertices fixed meanwhile: averaging the solid strains it
+//! away from its reference), a few conjugate-gradient steps `g` and up to a few Newton steps
+//! `hessian_seek`; at the target Y up to 120 `hessian_seek` iterations, stopping when the full
+//! Newton step (the largest vertex displacement of the iteration divided by `last_hessian_scale`) is
+//! below 10⁻⁹. Evolver's other defaults are kept (`hessian_normal` on, `check_increase` off).
+//! Measured on the quick points while choosing this: `hessian_normal off` ended higher with 14 times
+//! more warnings; plain `g 5` per stage left the solid's in-plane strain unrelaxed (`hessian_seek`
+//! moves vertices along the normals only) and the energy rose with Y to 1.42 at α = 2.1, where
+//! `conj_grad on` with `g 20` reaches 1.059 with a 2·10⁻¹⁰ step in 23 s. Each Evolver run has a
+//! wall-clock budget; a run that exceeds it, produces non-finite numbers or whose energy explodes is
+//! recorded as a blow-up, never as a number.
+//!
+//! The datafile (`mesh::io::write_fe`), the command script and Evolver's full output of every point
+//! are kept in `DIR/minimizer_vs_evolver/<point>/` for inspection and re-runs.
+
+use std::{
+    f64::consts::PI,
+    fmt::Write as _,
+    io::Read as _,
+    path::{Path, PathBuf},
+    process::{Command, Stdio},
+    time::{Duration, Instant},
+};
+
+use mesh::{io::FeOptions, CompositeMesh, CompositeSpec, Region};
+
+use crate::{
+    error::XtaskError,
+    output::{prepare_dir, write_atomic},
+};
+
+/// Which set of points to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointSet {
+    /// The timing row, then α ∈ {1.0, 2.1}, φs = 0.08, v̄ = 0.985, t/R = 10⁻³, mesh target 600.
+    Quick,
+    /// The timing row, then the issue's grid: α ∈ {1.0, 1.4, 2.1, 3.5}, φs ∈ {0.02, 0.08},
+    /// v̄ ∈ {0.985, 0.995}, t/R = 10⁻⁴, mesh target 2500.
+    Paper,
+    /// One small point (α = 1, φs = 0.08, v̄ = 0.985, t/R = 10⁻³, h0 = 0.08, target 300: 1584
+    /// facets) with a short Evolver budget (30 final Newton iterations, 60 s), for the command-line
+    /// test.
+    Smoke,
+}
+
+impl PointSet {
+    fn parse(s: &str) -> Result<Self, XtaskError> {
+        match s {
+            "quick" => Ok(Self::Quick),
+            "paper" => Ok(Self::Paper),
+            "smoke" => Ok(Self::Smoke),
+            other => Err(XtaskError::Usage(format!(
+                "`--points` = `{other}` is invalid: expected `quick`, `paper` or `smoke`"
+            ))),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Quick => "quick",
+            Self::Paper => "paper",
+            Self::Smoke => "smoke",
+        }
+    }
+}
+
+/// One point of the comparison: the mesh and the physics both programs minimise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    /// Outline parameter α of eq M1.
+    pub alpha: f64,
+    /// Solid area fraction φs.
+    pub phi_s: f64,
+    /// Target reduced volume v̄ = √(36π) V / A^{3/2}.
+    pub reduced_volume: f64,
+    /// Reduced thickness t/R = √(B/Y)/R.
+    pub thickness_over_radius: f64,
+    /// `CompositeSpec` background facet target (the real facet count is reported).
+    pub target_facets: usize,
+    /// `CompositeSpec::outline_edge` h0 (`None`: the mesh's default, min(h_bg/2, P/96)).
+    pub outline_edge: Option<f64>,
+    /// Whether this is the side-by-side timing row on the ~2.5·10³-facet mesh.
+    pub timing_row: bool,
+}
+
+impl Point {
+    fn label(&self) -> String {
+        let h0 = self
+            .outline_edge
+            .map_or_else(String::new, |h| format!("_h{h}"));
+        format!(
+            "a{}_phi{}_v{}_t{:e}_n{}{h0}",
+            self.alpha,
+            self.phi_s,
+            self.reduced_volume,
+            self.thickness_over_radius,
+            self.target_facets
+        )
+    }
+
+    /// The mesh specification (shared by both programs).
+    pub fn spec(&self) -> CompositeSpec {
+        let mut spec = CompositeSpec::new(self.alpha, self.phi_s, self.target_facets);
+        spec.outline_edge = self.outline_edge;
+        spec
+    }
+}
+
+/// The timing row: α = 1.0, φs = 0.08, v̄ = 0.985 on a mesh of about 2.5·10³ facets at the issue's
+/// Y = 10⁸ (t/R = 10⁻⁴), where the issue measured Surface Evolver at 30–45 s per point. The default
+/// band (h0 = P/96 = 0.037) alone gives 3.3·10³ facets at any background target, so the outline edge
+/// is set to h0 = 0.08 ≈ h_bg/2 with target 1000: 2568 facets (measured).
+pub fn timing_point() -> Point {
+    Point {
+        alpha: 1.0,
+        phi_s: 0.08,
+        reduced_volume: 0.985,
+        thickness_over_radius: 1e-4,
+        target_facets: 1000,
+        outline_edge: Some(0.08),
+        timing_row: true,
+    }
+}
+
+/// The points of `set`, the timing row first (except for `Smoke`).
+pub fn points(set: PointSet) -> Vec<Point> {
+    let grid = |alphas: &[f64], phis: &[f64], vs: &[f64], t: f64, target: usize| {
+        // v̄ outermost and α innermost, so that an interrupted run has every α of Figure 3 first.
+        let mut out = Vec::new();
+        for &reduced_volume in vs {
+            for &phi_s in phis {
+                for &alpha in alphas {
+                    out.push(Point {
+                        alpha,
+                        phi_s,
+                        reduced_volume,
+                        thickness_over_radius: t,
+                        target_facets: target,
+                        outline_edge: None,
+                        timing_row: false,
+                    });
+                }
+            }
+        }
+        out
+    };
+    match set {
+        PointSet::Quick => std::iter::once(timing_point())
+            .chain(grid(&[1.0, 2.1], &[0.08], &[0.985], 1e-3, 600))
+            .collect(),
+        PointSet::Paper => std::iter::once(timing_point())
+            .chain(grid(
+                &[1.0, 1.4, 2.1, 3.5],
+                &[0.02, 0.08],
+                &[0.985, 0.995],
+                1e-4,
+                2500,
+            ))
+            .collect(),
+        PointSet::Smoke => vec![Point {
+            thickness_over_radius: 1e-3,
+            target_facets: 300,
+            timing_row: false,
+            ..timing_point()
+        }],
+    }
+}
+
+/// Surface Evolver's protocol (the paper's: SI section 4 step 5 and Methods).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvolverProtocol {
+    /// First Young modulus of the stiffness ramp (capped at the target); 10⁴.
+    pub initial_young_modulus: f64,
+    /// Growth of Y per stage; √10.
+    pub young_factor: f64,
+    /// Conjugate-gradient steps `g` per stage, after a vertex averaging `V` of the fluid; 20.
+    pub gradient_steps: usize,
+    /// `hessian_seek` iterations per intermediate stage at most; 10.
+    pub stage_newton: usize,
+    /// An intermediate stage ends early when the full Newton step is below this; 10⁻⁶.
+    pub stage_step: f64,
+    /// `hessian_seek` iterations at the target Y at most; 120 (the issue's budget).
+    pub final_newton: usize,
+    /// Convergence: full Newton step below this; 10⁻⁹ (the paper's criterion).
+    pub step_tolerance: f64,
+    /// Wall-clock budget of one Evolver run; 300 s.
+    pub timeout: Duration,
+}
+
+impl Default for EvolverProtocol {
+    fn default() -> Self {
+        Self {
+            initial_young_modulus: 1e4,
+            young_factor: 10f64.sqrt(),
+            gradient_steps: 20,
+            stage_newton: 10,
+            stage_step: 1e-6,
+            final_newton: 120,
+            step_tolerance: 1e-9,
+            timeout: Duration::from_secs(300),
+        }
+    }
+}
+
+impl EvolverProtocol {
+    /// The stiffness stages: Y₀ = min(10⁴, Y), then ×√10 up to and including the target Y.
+    pub fn young_stages(&self, young: f64) -> Vec<f64> {
+        let mut y = self.initial_young_modulus.min(young);
+        let mut out = vec![y];
+        while y < young * (1.0 - 1e-12) {
+            y = (y * self.young_factor).min(young);
+            out.push(y);
+        }
+        out
+    }
+}
+
+/// The geometry and targets shared by both programs for one point.
+#[derive(Debug)]
+pub struct SharedStart {
+    /// The generated mesh (topology, flat reference of the solid).
+    pub mesh: CompositeMesh,
+    /// The start positions (two-cap embedding at the target v̄).
+    pub start: Vec<nalgebra::Vector3<f64>>,
+    /// Solid-area target: the generated mesh's (flat, unstrained) solid area.
+    pub solid_area: f64,
+    /// Fluid-area target: the generated mesh's fluid area.
+    pub fluid_area: f64,
+    /// Volume target v̄ A^{3/2}/√(36π), A = solid + fluid area.
+    pub volume: f64,
+}
+
+impl SharedStart {
+    /// Builds the mesh of `p` and the common start.
+    pub fn new(p: &Point) -> Result<Self, XtaskError> {
+        let mesh = mesh::composite_vesicle(&p.spec())
+            .map_err(|e| XtaskError::Compute(format!("mesh of {}: {e}", p.label())))?;
+        let start = minimize::embedding::two_cap_embedding(&mesh, p.reduced_volume);
+        let solid_area = mesh.surface.region_area(Region::Solid);
+        let fluid_area = mesh.surface.region_area(Region::Fluid);
+        let area = solid_area + fluid_area;
+        let volume = p.reduced_volume * area.powf(1.5) / (36.0 * PI).sqrt();
+        Ok(Self {
+            mesh,
+            start,
+            solid_area,
+            fluid_area,
+            volume,
+        })
+    }
+
+    /// The Surface Evolver datafile: the start positions, the solid's flat form factors, the five
+    /// quantities (bending with modulus 2B, strain with modulus Y₀, the two fixed areas) and the
+    /// target volume.
+    pub fn datafile(&self, initial_young: f64, poisson_ratio: f64) -> Result<String, XtaskError> {
+        let mut header = String::new();
+        let _ = writeln!(header, "define vertex attribute ox real[3]");
+        let _ = writeln!(
+            header,
+            "quantity bend energy modulus 2 method star_perp_sq_mean_curvature global"
+        );
+        let _ = writeln!(
+            header,
+            "quantity lastic energy modulus {initial_young:.17e} method linear_elastic"
+        );
+        let _ = writeln!(
+            header,
+            "quantity sarea fixed = {:.17e} method facet_area",
+            self.solid_area
+        );
+        let _ = writeln!(
+            header,
+            "quantity farea fixed = {:.17e} method facet_area",
+            self.fluid_area
+        );
+        let options = FeOptions {
+            header,
+            solid_facet_suffix: "lastic sarea".to_string(),
+            fluid_facet_suffix: "farea".to_string(),
+            poisson_ratio: Some(poisson_ratio),
+            target_volume: Some(self.volume),
+            body_suffix: String::new(),
+        };
+        let mut surface = self.mesh.surface.clone();
+        surface
+            .set_positions(&self.start)
+            .map_err(|e| XtaskError::Compute(format!("start positions: {e}")))?;
+        let mut out = Vec::new();
+        mesh::io::write_fe(
+            &mut out,
+            &surface,
+            Some(&self.mesh.reference_positions),
+            &options,
+        )
+        .map_err(|e| XtaskError::Compute(format!("writing the Evolver datafile: {e}")))?;
+        String::from_utf8(out).map_err(|e| XtaskError::Compute(e.to_string()))
+    }
+}
+
+/// The Surface Evolver command script of [`EvolverProtocol`] for target Young modulus `young`.
+///
+/// It prints one machine-readable line per Newton iteration
+/// (`NEWTON stage k energy displacement scale`), one per stage (`STAGE y energy newton`) and, at the
+/// end, `FINAL energy step scale newton_total newton_final blown`, the constraint values
+/// (`CONSTRAINTS solid fluid volume`), `CLOCK seconds` and the final positions (`VERTEX id x y z`).
+pub fn evolver_script(protocol: &EvolverProtocol, young: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "// Surface Evolver protocol of SI section 4 step 5: Y ramp, g + hessian_seek, V.
+set facet tension 0
+hessian_normal on
+check_increase off
+conj_grad on
+newton_total := 0
+full_step := 1e300
+moved := 0
+blown := 0
+fluid_average := {{ foreach facet ff where is_solid == 1 do {{ foreach ff.vertex vv do fix vv }}; V; unfix vertex }}
+save_positions := {{ foreach vertex vv do {{ vv.ox[1] := vv.x; vv.ox[2] := vv.y; vv.ox[3] := vv.z }} }}
+newton := {{
+  save_positions;
+  hessian_seek;
+  newton_total := newton_total + 1;
+  moved := max(vertex, maximum(abs(x - ox[1]), maximum(abs(y - ox[2]), abs(z - ox[3]))));
+  if last_hessian_scale > 0 then full_step := moved / last_hessian_scale else full_step := 1e300;
+  if !(total_energy < 1e7) then blown := 1;
+  printf \"NEWTON %g %d %.17e %.17e %.17e\\n\", lastic.modulus, newton_total, total_energy, moved, last_hessian_scale
+}}"
+    );
+    let stages = protocol.young_stages(young);
+    let last = stages.len() - 1;
+    for (i, y) in stages.iter().enumerate() {
+        let budget = if i == last {
+            protocol.final_newton
+        } else {
+            protocol.stage_newton
+        };
+        let tol = if i == last {
+            protocol.step_tolerance
+        } else {
+            protocol.stage_step
+        };
+        let _ = writeln!(
+            s,
+            "lastic.modulus := {y:.17e}
+if blown == 0 then {{ fluid_average; g {g}; full_step := 1e300; nk := 0; while nk < {budget} && full_step >= {tol:e} && blown == 0 do {{ newton; nk := nk + 1 }} }}
+printf \"STAGE %g %.17e %d\\n\", lastic.modulus, total_energy, nk",
+            g = protocol.gradient_steps,
+        );
+    }
+    let _ = writeln!(
+        s,
+        "printf \"FINAL %.17e %.17e %.17e %d %d %d\\n\", total_energy, full_step, last_hessian_scale, newton_total, nk, blown
+printf \"CONSTRAINTS %.17e %.17e %.17e\\n\", sarea.value, farea.value, body[1].volume
+printf \"CLOCK %.6f\\n\", clock
+foreach vertex vv do printf \"VERTEX %d %.17e %.17e %.17e\\n\", vv.id, vv.x, vv.y, vv.z
+quit"
+    );
+    s
+}
+
+/// How a Surface Evolver run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EvolverStatus {
+    /// Reached the full-Newton-step tolerance.
+    Converged,
+    /// Ran its whole Newton budget without reaching the tolerance.
+    Budget,
+    /// The energy became non-finite or exploded (> 10⁷), or the run printed no final line.
+    BlewUp(String),
+    /// Exceeded the wall-clock budget and was stopped.
+    Timeout(f64),
+    /// Surface Evolver could not be started.
+    Failed(String),
+}
+
+impl EvolverStatus {
+    fn text(&self) -> String {
+        match self {
+            Self::Converged => "converged".into(),
+            Self::Budget => "budget".into(),
+            Self::BlewUp(why) => format!("blew up: {why}"),
+            Self::Timeout(s) => format!("timeout after {s:.0} s"),
+            Self::Failed(why) => format!("failed: {why}"),
+        }
+    }
+}
+
+/// The result of one Surface Evolver run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvolverRun {
+    /// How it ended.
+    pub status: EvolverStatus,
+    /// Final `total_energy` / (8πB), when finite.
+    pub energy_over_8pi_b: Option<f64>,
+    /// Full Newton step of the last iteration (displacement / scale), when defined.
+    pub step: Option<f64>,
+    /// `last_hessian_scale` of the last iteration.
+    pub scale: Option<f64>,
+    /// `hessian_seek` iterations over all stages.
+    pub newton_total: usize,
+    /// `hessian_seek` iterations at the target Y.
+    pub newton_final: usize,
+    /// Largest relative residual of A_solid, A_fluid, V.
+    pub constraint_residual: Option<f64>,
+    /// Wall time of the process.
+    pub seconds: f64,
+    /// Evolver's own CPU clock at the end.
+    pub cpu_seconds: Option<f64>,
+    /// Lines of Evolver's output containing `WARNING` or `ERROR`.
+    pub warnings: usize,
+    /// Final vertex positions (flat, 3 per vertex), when every vertex was printed.
+    pub positions: Option<Vec<f64>>,
+    /// |our energy functional at Evolver's final positions − Evolver's energy| / Evolver's energy:
+    /// checks that both programs minimise the same function.
+    pub energy_check: Option<f64>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// Runs `exe` on `fe` with `cmd` (files in `dir`), at most `timeout` of wall time, and parses the
+/// output (kept in `dir/evolver.log`).
+pub fn run_evolver(
+    exe: &Path,
+    dir: &Path,
+    datafile: &str,
+    script: &str,
+    targets: [f64; 3],
+    step_tolerance: f64,
+    timeout: Duration,
+) -> Result<EvolverRun, XtaskError> {
+    let fe = dir.join("start.fe");
+    let cmd = dir.join("relax.cmd");
+    let log = dir.join("evolver.log");
+    write_atomic(&fe, datafile.as_bytes())?;
+    write_atomic(&cmd, script.as_bytes())?;
+    let io = |p: &Path, e: std::io::Error| XtaskError::Io {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    };
+    let log_file = std::fs::File::create(&log).map_err(|e| io(&log, e))?;
+    let err_file = log_file.try_clone().map_err(|e| io(&log, e))?;
+    let t0 = Instant::now();
+    let mut child = match Command::new(exe)
+        .arg("-x")
+        .arg("-f")
+        .arg(&cmd)
+        .arg(&fe)
+        .stdin(Stdio::null())
+        .stdout(log_file)
+        .stderr(err_file)
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => {
+            return Ok(EvolverRun::failed(EvolverStatus::Failed(format!(
+                "cannot run {}: {e}",
+                exe.display()
+            ))))
+        }
+    };
+    let mut timed_out = false;
+    let mut printed = 0usize;
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) => {}
+            Err(e) => return Err(io(exe, e)),
+        }
+        if t0.elapsed() > timeout {
+            // Our own child, by its handle.
+            let _ = child.kill();
+            let _ = child.wait();
+            timed_out = true;
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(250));
+        printed = echo_stages(&log, printed);
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut text = String::new();
+    std::fs::File::open(&log)
+        .and_then(|mut f| f.read_to_string(&mut text))
+        .map_err(|e| io(&log, e))?;
+    echo_stages(&log, printed);
+    let mut run = parse_output(&text, targets, step_tolerance);
+    run.seconds = seconds;
+    if timed_out {
+        run.status = EvolverStatus::Timeout(seconds);
+    }
+    Ok(run)
+}
+
+/// Prints the `STAGE` lines of the log after the first `already` ones to stderr; returns the count.
+fn echo_stages(log: &Path, already: usize) -> usize {
+    let Ok(text) = std::fs::read_to_string(log) else {
+        return already;
+    };
+    let stages: Vec<&str> = text.lines().filter(|l| l.starts_with("STAGE ")).collect();
+    for l in stages.iter().skip(already) {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        if let [_, y, e, k] = w.as_slice() {
+            let e: f64 = e.parse().unwrap_or(f64::NAN);
+            eprintln!(
+                "    evolver stage Y = {y}: E/8πB = {:.9}, {k} hessian_seek",
+                e / (8.0 * PI)
+            );
+        }
+    }
+    stages.len().max(already)
+}
+
+impl EvolverRun {
+    fn failed(status: EvolverStatus) -> Self {
+        Self {
+            status,
+            energy_over_8pi_b: None,
+            step: None,
+            scale: None,
+            newton_total: 0,
+            newton_final: 0,
+            constraint_residual: None,
+            seconds: 0.0,
+            cpu_seconds: None,
+            warnings: 0,
+            positions: None,
+            energy_check: None,
+        }
+    }
+}
+
+/// Parses the machine-readable lines of [`evolver_script`]'s output; `targets` are A_solid, A_fluid,
+/// V; the run converged when its last full Newton step is below `step_tolerance`.
+pub fn parse_output(text: &str, targets: [f64; 3], step_tolerance: f64) -> EvolverRun {
+    let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+    let mut run = EvolverRun::failed(EvolverStatus::BlewUp("no final line printed".into()));
+    let mut last_newton: Option<(f64, f64, f64)> = None;
+    let mut final_seen = false;
+    let mut vertices: Vec<Option<[f64; 3]>> = Vec::new();
+    for line in text.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        if line.contains("WARNING") || line.contains("ERROR") {
+            run.warnings += 1;
+        }
+        match w.as_slice() {
+            ["NEWTON", _, n, e, moved, scale] => {
+                run.newton_total = n.parse().unwrap_or(run.newton_total);
+                last_newton = Some((num(e), num(moved), num(scale)));
+            }
+            ["FINAL", e, step, scale, total, k, blown] => {
+                final_seen = true;
+                let (e, step, scale) = (num(e), num(step), num(scale));
+                run.newton_total = total.parse().unwrap_or(run.newton_total);
+                run.newton_final = k.parse().unwrap_or(0);
+                run.energy_over_8pi_b = finite(e / (8.0 * PI));
+                run.scale = finite(scale);
+                run.step = finite(step).filter(|s| *s < 1e299);
+                run.status = if *blown != "0" || run.energy_over_8pi_b.is_none() {
+                    EvolverStatus::BlewUp(if e.is_finite() {
+                        format!("energy {:.3e}", e / (8.0 * PI))
+                    } else {
+                        "non-finite energy".into()
+                    })
+                } else if run.step.is_some_and(|s| s < step_tolerance) {
+                    EvolverStatus::Converged
+                } else {
+                    EvolverStatus::Budget
+                };
+            }
+            ["CONSTRAINTS", a, b, c] => {
+                let r = [num(a), num(b), num(c)]
+                    .iter()
+                    .zip(targets)
+                    .map(|(v, t)| ((v - t) / t).abs())
+                    .fold(0.0f64, |m, r| if r.is_nan() { f64::NAN } else { m.max(r) });
+                run.constraint_residual = finite(r);
+            }
+            ["CLOCK", c] => run.cpu_seconds = finite(num(c)),
+            ["VERTEX", id, x, y, z] => {
+                if let Ok(id) = id.parse::<usize>() {
+                    if id >= 1 {
+                        if vertices.len() < id {
+                            vertices.resize(id, None);
+                        }
+                        vertices[id - 1] = Some([num(x), num(y), num(z)]);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    if !vertices.is_empty()
+        && vertices
+            .iter()
+            .all(|v| v.is_some_and(|p| p.iter().all(|c| c.is_finite())))
+    {
+        run.positions = Some(vertices.iter().flatten().flatten().copied().collect());
+    }
+    if !final_seen {
+        if let Some((e, _, _)) = last_newton {
+            run.energy_over_8pi_b = None;
+            run.status = EvolverStatus::BlewUp(if e.is_finite() {
+                format!("no final line; last E/8πB {:.6}", e / (8.0 * PI))
+            } else {
+                "no final line; non-finite energy".into()
+            });
+        }
+    }
+    run
+}
+
+/// The result of our minimiser on one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OursRun {
+    /// `None` when converged, else the typed error's message.
+    pub error: Option<String>,
+    /// E/(8πB) of the converged state.
+    pub energy_over_8pi_b: Option<f64>,
+    /// Last full Newton step (infinity norm).
+    pub step: Option<f64>,
+    /// Largest relative constraint residual.
+    pub constraint_residual: Option<f64>,
+    /// Lowest eigenvalue of the constrained Hessian (saddle check).
+    pub lowest_eigenvalue: Option<f64>,
+    /// Integrated Gaussian curvature of the solid interior.
+    pub solid_gaussian_curvature: Option<f64>,
+    /// Newton iterations over all stages (of a failed run: up to the failure).
+    pub iterations: usize,
+    /// Wall time over all stages, mesh included.
+    pub seconds: f64,
+}
+
+/// Runs [`minimize::relax_composite`] on `p` and checks that it minimised the mesh of `shared`.
+pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
+    let protocol = minimize::Protocol::new(
+        p.spec(),
+        p.thickness_over_radius,
+        elastic::DEFAULT_POISSON,
+        p.reduced_volume,
+    );
+    let t0 = Instant::now();
+    let mut stage_iterations = 0;
+    let result = minimize::relax_composite(&protocol, &mut |progress| {
+        if let minimize::Progress::Stage(s) = progress {
+            stage_iterations += s.iterations;
+            eprintln!(
+                "    ours stage {:?}: {}, {} iterations, {:.1} s, E/8πB = {:.9}",
+                s.stage,
+                if s.converged { "converged" } else { "failed" },
+                s.iterations,
+                s.seconds,
+                s.energy_over_8pi_b
+            );
+        }
+    });
+    let seconds = t0.elapsed().as_secs_f64();
+    match result {
+        Ok(r) => {
+            let same = r.mesh.surface.triangles() == shared.mesh.surface.triangles()
+                && r.mesh.reference_positions == shared.mesh.reference_positions;
+            let s = &r.outcome.state;
+            OursRun {
+                error: (!same).then(|| "minimised a different mesh than Evolver's".to_string()),
+                energy_over_8pi_b: finite(r.report.energy_over_8pi_b),
+                step: finite(s.step),
+                constraint_residual: finite(s.constraint_residual),
+                lowest_eigenvalue: r.outcome.lowest_eigenvalue.and_then(finite),
+                solid_gaussian_curvature: finite(r.report.solid_gaussian_curvature),
+                iterations: r.iterations,
+                seconds: r.seconds,
+            }
+        }
+        Err(e) => {
+            let last = e.last_state();
+            OursRun {
+                error: Some(e.to_string()),
+                energy_over_8pi_b: None,
+                step: last.and_then(|s| finite(s.step)),
+                constraint_residual: last.and_then(|s| finite(s.constraint_residual)),
+                lowest_eigenvalue: None,
+                solid_gaussian_curvature: None,
+                iterations: stage_iterations,
+                seconds,
+            }
+        }
+    }
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The point.
+    pub point: Point,
+    /// Facets of the mesh.
+    pub facets: usize,
+    /// Vertices of the mesh.
+    pub vertices: usize,
+    /// Our minimiser.
+    pub ours: OursRun,
+    /// Surface Evolver.
+    pub evolver: EvolverRun,
+}
+
+impl Row {
+    /// (ours − Evolver) / |Evolver| of E/8πB, when both are finite (ours converged).
+    pub fn rel_diff(&self) -> Option<f64> {
+        match (self.ours.energy_over_8pi_b, self.evolver.energy_over_8pi_b) {
+            (Some(a), Some(b)) if b != 0.0 => finite((a - b) / b.abs()),
+            _ => None,
+        }
+    }
+}
+
+/// Our energy functional (star_perp bending, strain with Y, ν = 0.4) at Evolver's final positions,
+/// relative to Evolver's final energy.
+fn energy_check(shared: &SharedStart, run: &EvolverRun, young: f64) -> Option<f64> {
+    use elastic::Functional as _;
+    let x = run.positions.as_ref()?;
+    let e = run.energy_over_8pi_b? * 8.0 * PI;
+    if x.len() != 3 * shared.mesh.surface.n_vertices() {
+        return None;
+    }
+    let params = elastic::Parameters {
+        young_modulus: young,
+        poisson_ratio: elastic::DEFAULT_POISSON,
+        ..elastic::Parameters::default()
+    };
+    let model = elastic::Model::new(
+        &shared.mesh.surface,
+        &shared.mesh.reference_positions,
+        &params,
+    )
+    .ok()?;
+    let ours = model.energy.value(x).ok()?;
+    finite(((ours - e) / e).abs())
+}
+
+/// Runs both programs on `p`, Evolver's files in `work`.
+pub fn compare_point(
+    p: &Point,
+    exe: &Path,
+    protocol: &EvolverProtocol,
+    work: &Path,
+) -> Result<Row, XtaskError> {
+    let shared = SharedStart::new(p)?;
+    let young = 1.0 / (p.thickness_over_radius * p.thickness_over_radius);
+    let stages = protocol.young_stages(young);
+    let dir = work.join(p.label());
+    prepare_dir(&dir)?;
+    let fe = shared.datafile(stages[0], elastic::DEFAULT_POISSON)?;
+    let script = evolver_script(protocol, young);
+    eprintln!(
+        "  {} facets, {} vertices; Surface Evolver ({} stiffness stages, budget {} s):",
+        shared.mesh.surface.n_facets(),
+        shared.mesh.surface.n_vertices(),
+        stages.len(),
+        protocol.timeout.as_secs()
+    );
+    let evolver = run_evolver(
+        exe,
+        &dir,
+        &fe,
+        &script,
+        [shared.solid_area, shared.fluid_area, shared.volume],
+        protocol.step_tolerance,
+        protocol.timeout,
+    )?;
+    let mut evolver = evolver;
+    evolver.energy_check = energy_check(&shared, &evolver, young);
+    eprintln!(
+        "  Surface Evolver: {}, E/8πB = {}, {} hessian_seek, {:.1} s; ours:",
+        evolver.status.text(),
+        opt(evolver.energy_over_8pi_b, 10),
+        evolver.newton_total,
+        evolver.seconds
+    );
+    let ours = run_ours(p, &shared);
+    eprintln!(
+        "  ours: {}, E/8πB = {}, step {}, {} iterations, {:.1} s",
+        ours.error.as_deref().unwrap_or("converged"),
+        opt(ours.energy_over_8pi_b, 10),
+        sci(ours.step),
+        ours.iterations,
+        ours.seconds
+    );
+    Ok(Row {
+        point: *p,
+        facets: shared.mesh.surface.n_facets(),
+        vertices: shared.mesh.surface.n_vertices(),
+        ours,
+        evolver,
+    })
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{v:.digits$}"))
+}
+
+fn sci(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{v:.1e}"))
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| format!("{v}"))
+}
+
+fn quoted(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "'"))
+}
+
+/// The CSV table (full precision; empty cells where a value does not exist).
+pub fn to_csv(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "alpha,phi_s,reduced_volume,thickness_over_radius,target_facets,facets,vertices,timing_row,\
+ours_status,ours_energy_over_8pi_b,ours_step,ours_constraint_residual,ours_lowest_eigenvalue,\
+ours_solid_gaussian_curvature,ours_iterations,ours_seconds,\
+evolver_status,evolver_energy_over_8pi_b,evolver_step,evolver_scale,evolver_newton_total,\
+evolver_newton_final,evolver_seconds,evolver_cpu_seconds,evolver_met_step,evolver_constraint_residual,\
+evolver_warnings,evolver_energy_check,rel_diff_ours_minus_evolver\n",
+    );
+    for r in rows {
+        let p = &r.point;
+        let o = &r.ours;
+        let e = &r.evolver;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            p.target_facets,
+            r.facets,
+            r.vertices,
+            p.timing_row,
+            quoted(o.error.as_deref().unwrap_or("converged")),
+            cell(o.energy_over_8pi_b),
+            cell(o.step),
+            cell(o.constraint_residual),
+            cell(o.lowest_eigenvalue),
+            cell(o.solid_gaussian_curvature),
+            o.iterations,
+            o.seconds,
+            quoted(&e.status.text()),
+            cell(e.energy_over_8pi_b),
+            cell(e.step),
+            cell(e.scale),
+            e.newton_total,
+            e.newton_final,
+            e.seconds,
+            cell(e.cpu_seconds),
+            e.status == EvolverStatus::Converged,
+            cell(e.constraint_residual),
+            e.warnings,
+            cell(e.energy_check),
+            cell(r.rel_diff()),
+        );
+    }
+    s
+}
+
+/// The markdown table with a legend.
+pub fn to_markdown(rows: &[Row], protocol: &EvolverProtocol, set: PointSet) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Our minimiser and Surface Evolver 2.70 (`evolver-nox-d`) on the same mesh, start and physics \
+(points `{}`; B = R = 1, ν = 0.4, Y = B/t², fixed A_solid, A_fluid, V). Ours: `minimize::relax_composite` \
+(Y ramp from 10⁴, Newton to a 10⁻⁹ step, saddle check). Evolver: Y ramp from {:e} by ×{:.4} per stage, each \
+stage `V` (fluid vertices), `g {}` (conjugate gradient), up to {} `hessian_seek`; at the target Y up to {} `hessian_seek` until the full Newton \
+step (max vertex displacement / `last_hessian_scale`) < {:e}; wall-clock budget {} s per run. \
+\"step\" is the infinity norm of the last full Newton step; \"resid.\" the largest relative residual of \
+A_solid, A_fluid, V; ΔE = (ours − Evolver)/Evolver of E/8πB. The first row (†) is the side-by-side timing \
+on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
+        set.name(),
+        protocol.initial_young_modulus,
+        protocol.young_factor,
+        protocol.gradient_steps,
+        protocol.stage_newton,
+        protocol.final_newton,
+        protocol.step_tolerance,
+        protocol.timeout.as_secs()
+    );
+    let _ = writeln!(
+        s,
+        "| α | φs | v̄ | t/R | facets | ours E/8πB | ours step | ours resid. | ours λ_min | ours its | ours s \
+| Evolver E/8πB | Evolver step | Evolver scale | Evolver Newton | Evolver s | Evolver < 10⁻⁹ | Evolver resid. \
+| ΔE | time ratio |"
+    );
+    let _ = writeln!(
+        s,
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+    );
+    for r in rows {
+        let p = &r.point;
+        let o = &r.ours;
+        let e = &r.evolver;
+        let ours_e = match (&o.error, o.energy_over_8pi_b) {
+            (None, Some(v)) => format!("{v:.8}"),
+            (Some(err), _) => format!("failed: {err}"),
+            (None, None) => "—".into(),
+        };
+        let ev_e = match (&e.status, e.energy_over_8pi_b) {
+            (EvolverStatus::Converged | EvolverStatus::Budget, Some(v)) => format!("{v:.8}"),
+            (status, _) => status.text(),
+        };
+        let met = match e.status {
+            EvolverStatus::Converged => "yes",
+            EvolverStatus::Budget => "no",
+            _ => "—",
+        };
+        let ratio = if o.error.is_none() && o.seconds > 0.0 {
+            format!("{:.1}", e.seconds / o.seconds)
+        } else {
+            "—".into()
+        };
+        let _ = writeln!(
+            s,
+            "| {}{} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} |",
+            p.alpha,
+            if p.timing_row { " †" } else { "" },
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            r.facets,
+            ours_e,
+            sci(o.step),
+            sci(o.constraint_residual),
+            o.lowest_eigenvalue.map_or_else(|| "—".into(), |v| format!("{v:.2e}")),
+            o.iterations,
+            o.seconds,
+            ev_e,
+            sci(e.step),
+            e.scale.map_or_else(|| "—".into(), |v| format!("{v:.2}")),
+            e.newton_total,
+            e.seconds,
+            met,
+            sci(e.constraint_residual),
+            r.rel_diff().map_or_else(|| "—".into(), |v| format!("{v:+.2e}")),
+            ratio,
+        );
+    }
+    let checks: Vec<f64> = rows.iter().filter_map(|r| r.evolver.energy_check).collect();
+    if let Some(worst) = checks.iter().copied().reduce(f64::max) {
+        let _ = writeln!(
+            s,
+            "\nSame function: our energy functional evaluated at Evolver's final positions differs from \
+Evolver's `total_energy` by at most {worst:.1e} (relative) over {} rows.",
+            checks.len()
+        );
+    }
+    let warnings: usize = rows.iter().map(|r| r.evolver.warnings).sum();
+    let _ = writeln!(
+        s,
+        "Evolver printed {warnings} warnings over {} runs (non-positive-definite Hessians, constraint \
+projections not converging in 10 steps); its logs are in `minimizer_vs_evolver/<point>/evolver.log`.",
+        rows.len()
+    );
+    s
+}
+
+/// Runs the points of `set`, writes `out/minimizer_vs_evolver.{md,csv}` (rewritten after every point,
+/// so an interrupted run keeps the rows done) and returns the markdown; `Ok(None)` when Surface
+/// Evolver is not installed (see [`elastic::evolver::evolver_executable`]).
+pub fn minimizer_table(out: &Path, points_set: PointSet) -> Result<Option<String>, XtaskError> {
+    let Some(exe) = elastic::evolver::evolver_executable() else {
+        return Ok(None);
+    };
+    prepare_dir(out)?;
+    let protocol = match points_set {
+        PointSet::Smoke => EvolverProtocol {
+            final_newton: 30,
+            timeout: Duration::from_secs(60),
+            ..EvolverProtocol::default()
+        },
+        _ => EvolverProtocol::default(),
+    };
+    let work = out.join("minimizer_vs_evolver");
+    let pts = points(points_set);
+    let mut rows = Vec::new();
+    let mut md = String::new();
+    for (i, p) in pts.iter().enumerate() {
+        eprintln!(
+            "[compare-minimizer] point {}/{}: α = {}, φs = {}, v̄ = {}, t/R = {:e}, target {}",
+            i + 1,
+            pts.len(),
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            p.target_facets
+        );
+        rows.push(compare_point(p, &exe, &protocol, &work)?);
+        md = to_markdown(&rows, &protocol, points_set);
+        write_atomic(&out.join("minimizer_vs_evolver.md"), md.as_bytes())?;
+        write_atomic(
+            &out.join("minimizer_vs_evolver.csv"),
+            to_csv(&rows).as_bytes(),
+        )?;
+    }
+    Ok(Some(md))
+}
+
+/// Command-line options of `compare-minimizer`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Output folder (default `figures`).
+    pub out: PathBuf,
+    /// Point set (default `quick`).
+    pub points: PointSet,
+}
+
+impl Options {
+    /// Parses `[--out DIR] [--points quick|paper|smoke]`.
+    pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
+        let mut o = Self {
+            out: PathBuf::from("figures"),
+            points: PointSet::Quick,
+        };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            let mut value = |flag: &str| {
+                it.next()
+                    .ok_or_else(|| XtaskError::Usage(format!("`{flag}` needs a value")))
+            };
+            match a.as_str() {
+                "--out" => o.out = PathBuf::from(value("--out")?),
+                "--points" => o.points = PointSet::parse(value("--points")?)?,
+                other => {
+                    return Err(XtaskError::Usage(format!(
+                        "unknown option `{other}` for `compare-minimizer`: expected `--out DIR` or `--points quick|paper|smoke`"
+                    )))
+                }
+            }
+        }
+        Ok(o)
+    }
+}
+
+/// `cargo xtask compare-minimizer`.
+pub fn compare_minimizer(args: &[String]) -> Result<(), XtaskError> {
+    let o = Options::parse(args)?;
+    let start = Instant::now();
+    match minimizer_table(&o.out, o.points)? {
+        Some(md) => {
+            println!("{md}");
+            eprintln!(
+                "wrote {}/minimizer_vs_evolver.{{md,csv}} in {:.1} s",
+                o.out.display(),
+                start.elapsed().as_secs_f64()
+            );
+            Ok(())
+        }
+        None => Err(XtaskError::Compute(
+            "Surface Evolver not found: install `evolver-nox-d` on PATH or set EVOLVER to its path"
+                .into(),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's ramp (SI section 4 step 5): 10⁴ to 10⁸ by √10 is nine stages, ending exactly at Y.
+    #[test]
+    fn young_ramp_of_the_paper_has_nine_stages() {
+        let p = EvolverProtocol::default();
+        let s = p.young_stages(1e8);
+        assert_eq!(s.len(), 9);
+        assert_eq!(s[0], 1e4);
+        assert_eq!(*s.last().unwrap(), 1e8);
+        assert!(s
+            .windows(2)
+            .all(|w| (w[1] / w[0] - 10f64.sqrt()).abs() < 1e-9));
+        // A target below 10⁴ is a single stage at the target.
+        assert_eq!(p.young_stages(5e3), vec![5e3]);
+    }
+
+    const TARGETS: [f64; 3] = [1.0, 11.0, 4.0];
+
+    #[test]
+    fn evolver_output_with_small_step_is_converged() {
+        let text = "NEWTON 1e8 3 2.6e1 1e-10 1.0\nFINAL 2.6e1 5e-10 1.0 3 3 0\n\
+CONSTRAINTS 1.0 11.0000000011 4.0\nCLOCK 2.5\nWARNING 1825: Hessian not positive definite.\n";
+        let r = parse_output(text, TARGETS, 1e-9);
+        assert_eq!(r.status, EvolverStatus::Converged);
+        assert!((r.energy_over_8pi_b.unwrap() - 26.0 / (8.0 * PI)).abs() < 1e-15);
+        assert_eq!((r.newton_total, r.newton_final, r.warnings), (3, 3, 1));
+        assert!((r.constraint_residual.unwrap() - 1e-10).abs() < 1e-12);
+        assert_eq!(r.cpu_seconds, Some(2.5));
+    }
+
+    #[test]
+    fn evolver_output_over_budget_or_blown_up_is_not_a_number() {
+        let budget = parse_output("FINAL 2.6e1 1e-5 0.5 120 120 0\n", TARGETS, 1e-9);
+        assert_eq!(budget.status, EvolverStatus::Budget);
+        let nan = parse_output("FINAL nan 1e-5 0.5 7 7 1\n", TARGETS, 1e-9);
+        assert!(matches!(nan.status, EvolverStatus::BlewUp(_)), "{nan:?}");
+        assert_eq!(nan.energy_over_8pi_b, None);
+        // Killed mid-run: Newton lines but no final line.
+        let cut = parse_output("NEWTON 1e8 1 3e1 1e-2 0.1\n", TARGETS, 1e-9);
+        assert!(matches!(cut.status, EvolverStatus::BlewUp(_)), "{cut:?}");
+        assert_eq!(cut.energy_over_8pi_b, None);
+        // An undefined step (scale 0) never counts as converged.
+        let zero = parse_output("FINAL 2.6e1 1e300 0 5 5 0\n", TARGETS, 1e-9);
+        assert_eq!(zero.status, EvolverStatus::Budget);
+        assert_eq!(zero.step, None);
+    }
+
+    #[test]
+    fn bad_point_set_names_the_valid_ones() {
+        let e = Options::parse(&["--points".into(), "all".into()]).unwrap_err();
+        assert!(e.to_string().contains("`all`") && e.to_string().contains("quick"));
+        let o = Options::parse(&[
+            "--points".into(),
+            "paper".into(),
+            "--out".into(),
+            "x".into(),
+        ])
+        .unwrap();
+        assert_eq!((o.points, o.out), (PointSet::Paper, PathBuf::from("x")));
+    }
+
+    #[test]
+    fn csv_has_no_nan_for_a_failed_run() {
+        let rows = [Row {
+            point: timing_point(),
+            facets: 2568,
+            vertices: 1286,
+            ours: OursRun {
+                error: Some("no convergence in 40 iterations: step 1e-3, \"x\"".into()),
+                energy_over_8pi_b: None,
+                step: Some(1e-3),
+                constraint_residual: None,
+                lowest_eigenvalue: None,
+                solid_gaussian_curvature: None,
+                iterations: 40,
+                seconds: 1.0,
+            },
+            evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
+        }];
+        let csv = to_csv(&rows);
+        assert!(!csv.to_lowercase().contains("nan"), "{csv}");
+        let md = to_markdown(&rows, &EvolverProtocol::default(), PointSet::Quick);
+        assert!(md.contains("timeout after 300 s") && md.contains("failed: no convergence"));
+        assert!(!md.to_lowercase().contains("nan"), "{md}");
+    }
+}

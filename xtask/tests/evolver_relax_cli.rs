@@ -1,0 +1,100 @@
+//! `cargo xtask compare-minimizer --points smoke` as a user runs it: our minimiser and Surface Evolver
+//! on one small composite vesicle (α = 1, φs = 0.08, v̄ = 0.985, t/R = 10⁻³, 1584 facets; issue 6,
+//! "an xtask command runs both and records the table in a report").
+
+use std::{path::PathBuf, process::Command};
+
+/// `$EVOLVER` or `evolver-nox-d` on `PATH` (as `elastic::evolver::evolver_executable`).
+fn evolver() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("EVOLVER") {
+        let p = PathBuf::from(p);
+        return p.is_file().then_some(p);
+    }
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join("evolver-nox-d"))
+            .find(|p| p.is_file())
+    })
+}
+
+#[test]
+fn smoke_point_has_both_programs_energies() {
+    if evolver().is_none() {
+        eprintln!(
+            "skipped: Surface Evolver (`evolver-nox-d` on PATH or $EVOLVER) is not installed"
+        );
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("xtask-compare-minimizer-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["compare-minimizer", "--points", "smoke", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let md = std::fs::read_to_string(dir.join("minimizer_vs_evolver.md")).unwrap();
+    assert!(
+        md.contains("| ours E/8πB |") && md.contains("| Evolver E/8πB |"),
+        "{md}"
+    );
+    let csv = std::fs::read_to_string(dir.join("minimizer_vs_evolver.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 2, "{csv}");
+    assert!(!csv.to_lowercase().contains("nan"), "{csv}");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // Status texts are quoted and may hold commas: split the numeric tail after the last quote.
+    let row = lines[1];
+    let cells: Vec<String> = split_csv(row);
+    assert_eq!(cells.len(), header.len(), "{row}");
+    let num = |name: &str| -> f64 {
+        cells[col(name)]
+            .parse()
+            .unwrap_or_else(|_| panic!("`{name}` = `{}` in {row}\n{stderr}", cells[col(name)]))
+    };
+    assert_eq!(num("facets"), 1584.0);
+    let ours = num("ours_energy_over_8pi_b");
+    let theirs = num("evolver_energy_over_8pi_b");
+    // Both above the sphere's 1 (bending of a non-spherical closed surface, eq M3) and finite.
+    assert!(ours.is_finite() && ours > 1.0 && ours < 2.0, "ours {ours}");
+    assert!(
+        theirs.is_finite() && theirs > 1.0 && theirs < 2.0,
+        "Evolver {theirs}"
+    );
+    // Same mesh, same physics: the two minima agree to a few per cent on this coarse mesh.
+    assert!(
+        (ours - theirs).abs() / theirs < 0.05,
+        "ours {ours}, Evolver {theirs}"
+    );
+    assert!(num("ours_step") < 1e-9, "{row}");
+    // Evolver's files are kept for inspection.
+    let work = dir.join("minimizer_vs_evolver");
+    let point = std::fs::read_dir(&work)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    for f in ["start.fe", "relax.cmd", "evolver.log"] {
+        assert!(point.join(f).is_file(), "{f}");
+    }
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.contains(".tmp-"), "{name}");
+    }
+}
+
+/// Splits one CSV line with `"`-quoted cells.
+fn split_csv(line: &str) -> Vec<String> {
+    let mut cells = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(String::new()),
+            c => cells.last_mut().unwrap().push(c),
+        }
+    }
+    cells
+}
