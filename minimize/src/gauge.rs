@@ -145,3 +145,56 @@ pub fn rigid_body_constraints(
         })
         .collect())
 }
+
+/// [`rigid_body_constraints`] built on the vertices with `mask[v]` only: the centroid
+/// and linearised orientation of that subset are held (zero coefficients elsewhere).
+///
+/// With normal-only fluid steps, holding the *solid* of a composite vesicle fixes the
+/// global rigid motion and also the three motions of the solid relative to the fluid
+/// mesh (sliding and spinning the patch over the surface). Those are relabellings of
+/// the fluid in the continuum; in the discrete problem they only shear the first fluid
+/// rows, and they are what makes the full-space spectrum of a mirror-symmetric minimum
+/// dip below zero (measured: α = 1.4, φs = 0.02, v̄ = 0.985, 8016 facets, λ = −0.015
+/// with 99 % of the eigenvector's in-plane solid motion a rigid slide/spin).
+///
+/// ```
+/// let x = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 5.0, 5.0, 5.0];
+/// let mask = [true, true, true, true, false];
+/// let c = minimize::rigid_body_constraints_on(&x, &mask).unwrap();
+/// assert_eq!(c.len(), 6);
+/// assert!(c.iter().all(|(f, _, _)| f.0[12..].iter().all(|a| *a == 0.0)));
+/// ```
+pub fn rigid_body_constraints_on(
+    positions: &[f64],
+    mask: &[bool],
+) -> Result<Vec<(crate::LinearFunction, f64, f64)>, MinimizeError> {
+    if mask.len() * 3 != positions.len() {
+        return Err(MinimizeError::InvalidInput {
+            field: "mask length",
+            value: mask.len().to_string(),
+            expected: "one entry per vertex",
+        });
+    }
+    let picked: Vec<usize> = (0..mask.len()).filter(|&v| mask[v]).collect();
+    let sub: Vec<f64> = picked
+        .iter()
+        .flat_map(|&v| positions[3 * v..3 * v + 3].iter().copied())
+        .collect();
+    let modes = rigid_body_modes(&sub, 3)?;
+    let xmax = sub
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    Ok(modes
+        .into_iter()
+        .map(|m| {
+            let mut full = vec![0.0; positions.len()];
+            for (k, &v) in picked.iter().enumerate() {
+                full[3 * v..3 * v + 3].copy_from_slice(&m[3 * k..3 * k + 3]);
+            }
+            let t: f64 = full.iter().zip(positions).map(|(a, b)| a * b).sum();
+            let scale = full.iter().map(|a| a.abs()).sum::<f64>() * xmax;
+            (crate::LinearFunction(full), t, scale.max(f64::MIN_POSITIVE))
+        })
+        .collect())
+}

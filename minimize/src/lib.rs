@@ -63,7 +63,9 @@ pub mod vesicle;
 pub use error::MinimizeError;
 pub use factor::ShiftedCholesky;
 pub use function::{LinearFunction, SmoothFunction};
-pub use gauge::{rigid_body_constraints, rigid_body_gauge, rigid_body_modes};
+pub use gauge::{
+    rigid_body_constraints, rigid_body_constraints_on, rigid_body_gauge, rigid_body_modes,
+};
 pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};

@@ -253,8 +253,12 @@ pub struct Relaxation {
     /// space, history).
     pub outcome: Outcome,
     /// The lowest constrained eigenvalue in the full (unsymmetrised) space, when the
-    /// run was symmetry-reduced and its saddle check ran.
+    /// saddle check ran. Negative only if the full-space polish of a mirror-reduced
+    /// state failed or ended higher (then the state is a symmetric saddle).
     pub full_space_lowest_eigenvalue: Option<f64>,
+    /// Angle of the first mirror line of the symmetric step mode (0 or 30°); the
+    /// state's coordinates are rotated by −this about z relative to `mesh`.
+    pub mirror_angle: f64,
     /// Energies and geometry of the converged state.
     pub report: VesicleReport,
     /// The Young modulus of the converged state.
@@ -436,14 +440,18 @@ impl Continuation<'_> {
     }
 }
 
-/// The full-space saddle check of a symmetry-reduced final state (None otherwise).
+/// The full-space saddle check of a final state (the run's own for a full-space
+/// step mode; None without a saddle check).
 fn full_space_check(
     problem: &VesicleProblem,
     settings: &Settings,
     outcome: &Outcome,
 ) -> Result<Option<f64>, MinimizeError> {
-    if problem.step_mode() != StepMode::NormalFluidMirrored || !settings.saddle_check {
+    if !settings.saddle_check {
         return Ok(None);
+    }
+    if problem.step_mode() == StepMode::NormalFluid {
+        return Ok(outcome.lowest_eigenvalue);
     }
     problem.full_space_lowest_eigenvalue(&outcome.state.x, &outcome.state.multipliers)
 }
@@ -477,34 +485,86 @@ pub fn relax_composite(
 ) -> Result<Relaxation, MinimizeError> {
     protocol.validate()?;
     let start = Instant::now();
-    let young = young_of(protocol.thickness_over_radius)?;
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
+    let mut best = relax_on(protocol, mesh, 0.0, observer)?;
+    // A mirror-reduced minimum is a critical point of the full problem. When the
+    // full-space check finds a negative direction (the minimum breaks the mirror
+    // symmetry), the state is polished in the full space with saddle escapes and
+    // kept if that converges lower.
+    if best.full_space_lowest_eigenvalue.is_some_and(|l| l < 0.0) {
+        if let Ok((problem, outcome, solver)) = polish_in_full_space(protocol, &best, observer) {
+            if outcome.state.energy <= best.outcome.state.energy {
+                best.iterations += outcome.iterations;
+                best.full_space_lowest_eigenvalue = outcome.lowest_eigenvalue;
+                best.report = problem.report(&outcome.state.x)?;
+                best.problem = problem;
+                best.outcome = outcome;
+                best.solver = solver;
+            }
+        }
+    }
+    best.seconds = start.elapsed().as_secs_f64();
+    Ok(best)
+}
+
+/// The final run again in the full space (normal-only fluid steps, no symmetry) from
+/// a mirror-reduced state, with the caller's settings (saddle escapes included).
+fn polish_in_full_space(
+    protocol: &Protocol,
+    relaxed: &Relaxation,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<(VesicleProblem, Outcome, Minimizer), MinimizeError> {
+    let problem = relaxed.problem.full_space(&relaxed.outcome.state.x)?;
+    let mut solver = Minimizer::new(&problem.problem, protocol.settings.clone())?;
+    let outcome = solver.minimize_with(&problem.problem, &relaxed.outcome.state.x, &mut |r| {
+        observer(Progress::Iteration(Stage::Final, r))
+    })?;
+    Ok((problem, outcome, solver))
+}
+
+/// Rotates positions by −`angle` about z (the mirror lines at `angle` and
+/// `angle` + 90° become the coordinate axes).
+fn rotated(positions: &[nalgebra::Vector3<f64>], angle: f64) -> Vec<nalgebra::Vector3<f64>> {
+    let (c, s) = (angle.cos(), angle.sin());
+    positions
+        .iter()
+        .map(|p| nalgebra::Vector3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z))
+        .collect()
+}
+
+/// One run of the protocol on `mesh`, with the mirror planes of the symmetric step
+/// mode along the lines at `mirror_angle` and `mirror_angle` + 90°.
+fn relax_on(
+    protocol: &Protocol,
+    mesh: CompositeMesh,
+    mirror_angle: f64,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<Relaxation, MinimizeError> {
+    let start = Instant::now();
+    let young = young_of(protocol.thickness_over_radius)?;
     let y0 = protocol.initial_young_modulus.min(young);
     let params = elastic::Parameters {
         young_modulus: y0,
         poisson_ratio: protocol.poisson_ratio,
         ..elastic::Parameters::default()
     };
-    let surface = match protocol.start {
-        Start::FlatTop => mesh.surface.clone(),
-        Start::TwoCaps => {
-            let mut s = mesh.surface.clone();
-            s.set_positions(&crate::embedding::two_cap_embedding(
-                &mesh,
-                protocol.reduced_volume,
-            ))
-            .map_err(|e| MinimizeError::Mesh {
-                reason: e.to_string(),
-            })?;
-            s
-        }
+    let positions = match protocol.start {
+        Start::FlatTop => mesh.surface.positions().to_vec(),
+        Start::TwoCaps => crate::embedding::two_cap_embedding(&mesh, protocol.reduced_volume),
     };
+    let mut surface = mesh.surface.clone();
+    surface
+        .set_positions(&rotated(&positions, mirror_angle))
+        .map_err(|e| MinimizeError::Mesh {
+            reason: e.to_string(),
+        })?;
+    let reference = rotated(&mesh.reference_positions, mirror_angle);
     let v0 = surface.reduced_volume();
     let mut problem = VesicleProblem::with_step_mode(
         &surface,
-        &mesh.reference_positions,
+        &reference,
         &params,
         v0.min(1.0),
         protocol.step_mode,
@@ -533,6 +593,7 @@ pub fn relax_composite(
         problem,
         outcome,
         full_space_lowest_eigenvalue,
+        mirror_angle,
         report,
         young_modulus: young,
         stages,

@@ -64,6 +64,11 @@ pub enum StepMode {
     /// ([`VesicleProblem::full_space_lowest_eigenvalue`]) tells whether it is a
     /// minimum there too.
     NormalFluidMirrored,
+    /// [`StepMode::NormalFluid`] with the rigid motion of the *solid* held instead of
+    /// the whole vesicle's ([`crate::rigid_body_constraints_on`]): also removes the
+    /// three relabelling modes (the solid sliding and spinning over the fluid mesh).
+    /// The full-space saddle check and polish of mirror-reduced states use it.
+    NormalFluidSolidGauge,
 }
 
 /// The D2 mirror symmetry (x → −x, y → −y) of a mesh, found from its positions.
@@ -587,8 +592,20 @@ impl VesicleProblem {
                     symmetry,
                 }))?;
             }
-            StepMode::NormalFluid => {
-                for (f, t, scale) in rigid_body_constraints(&x)? {
+            StepMode::NormalFluid | StepMode::NormalFluidSolidGauge => {
+                let solid: Vec<bool> = surface
+                    .vertex_classes()
+                    .iter()
+                    .map(|c| *c != VertexClass::Fluid)
+                    .collect();
+                let gauge = if mode == StepMode::NormalFluidSolidGauge
+                    && solid.iter().filter(|s| **s).count() >= 3
+                {
+                    crate::gauge::rigid_body_constraints_on(&x, &solid)?
+                } else {
+                    rigid_body_constraints(&x)?
+                };
+                for (f, t, scale) in gauge {
                     problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
                 }
                 let fluid = surface
@@ -627,7 +644,8 @@ impl VesicleProblem {
     }
 
     /// The lowest eigenvalue of the constrained Hessian of the Lagrangian at `x` in
-    /// the *full* space of normal-only fluid steps (no symmetry), rigid motions held:
+    /// the *full* space of normal-only fluid steps (no symmetry), the solid's rigid
+    /// motion and with it the relabelling modes held ([`VesicleProblem::full_space`]):
     /// the saddle check of a state found in a symmetry-reduced space
     /// ([`StepMode::NormalFluidMirrored`]). `multipliers` are that run's; their
     /// area and volume entries are reused (the gauge multipliers vanish at a critical
@@ -637,6 +655,20 @@ impl VesicleProblem {
         x: &[f64],
         multipliers: &[f64],
     ) -> Result<Option<f64>, MinimizeError> {
+        let full = self.full_space(x)?;
+        let mut nu = vec![0.0; full.problem.constraints().len()];
+        for &i in self.area_indices.iter().chain([&self.volume_index]) {
+            nu[i] = multipliers.get(i).copied().unwrap_or(0.0);
+        }
+        let mut solver = crate::Minimizer::new(&full.problem, crate::Settings::default())?;
+        let pairs = solver.lowest_eigenpairs(&full.problem, x, &nu, 1)?;
+        Ok(pairs.first().map(|p| p.0))
+    }
+
+    /// The same problem (mesh, reference, targets, Y) with normal-only fluid steps in
+    /// the full space, the solid's rigid motion held at its value at `x`
+    /// ([`StepMode::NormalFluidSolidGauge`]).
+    pub fn full_space(&self, x: &[f64]) -> Result<VesicleProblem, MinimizeError> {
         let mut surface = self.surface.clone();
         let positions: Vec<Vector3<f64>> = x
             .chunks(3)
@@ -652,20 +684,17 @@ impl VesicleProblem {
             &self.reference,
             &self.parameters,
             0.5,
-            StepMode::NormalFluid,
+            StepMode::NormalFluidSolidGauge,
         )?;
-        let mut nu = vec![0.0; full.problem.constraints().len()];
         for &i in self.area_indices.iter().chain([&self.volume_index]) {
             full.problem
                 .set_target(i, self.problem.constraints()[i].target)?;
-            nu[i] = multipliers.get(i).copied().unwrap_or(0.0);
         }
+        full.total_area = self.total_area;
         if let Some((idx, _)) = self.strain {
             full.set_young_modulus(self.problem.terms()[idx].weight)?;
         }
-        let mut solver = crate::Minimizer::new(&full.problem, crate::Settings::default())?;
-        let pairs = solver.lowest_eigenpairs(&full.problem, x, &nu, 1)?;
-        Ok(pairs.first().map(|p| p.0))
+        Ok(full)
     }
 
     /// Sets Y (stiffness continuation); no effect on a fluid vesicle.
