@@ -113,5 +113,5 @@ fn mirror_reduced_relaxation_matches_the_full_space_one() {
         .full_space_lowest_eigenvalue
         .expect("full-space check ran");
     assert!(lowest > 0.0, "full-space lowest eigenvalue {lowest}");
-    assert!(b.full_space_lowest_eigenvalue.is_none());
+    assert_eq!(b.full_space_lowest_eigenvalue, b.outcome.lowest_eigenvalue);
 }
