@@ -1396,9 +1396,22 @@ pub(super) fn fig_s3(opts: &Options, report: &mut Report) -> Result<(), XtaskErr
     report.section(
         "Figure S3: relaxed meshes coloured by curvature",
         format!(
-            "`figS3_curvature.png`: {} profile (t/R = {:e}, target {} facets). The solid (inside the black outline) \
-             stays nearly flat (K ≈ 0); the Gaussian curvature is expelled into the fluid next to the outline.\n\n{rows}",
-            profile.name, profile.thickness_over_radius, profile.facets
+            "`figS3_curvature.png`: {} profile (t/R = {:e}, target {} facets), solid inside the black outline. A \
+             spherical cap of the solid's area would carry ∫K dA = 4π φs = {:.3}; the relaxed solids carry {} of \
+             it, the rest is expelled into the fluid.\n\n{rows}",
+            profile.name,
+            profile.thickness_over_radius,
+            profile.facets,
+            4.0 * std::f64::consts::PI * 0.08,
+            relaxed
+                .iter()
+                .map(|r| format!(
+                    "{:.0}% (α = {})",
+                    100.0 * r.5.solid_gaussian_curvature / (4.0 * std::f64::consts::PI * 0.08),
+                    r.0
+                ))
+                .collect::<Vec<_>>()
+                .join(" and ")
         ),
     );
     Ok(())

@@ -19,7 +19,9 @@
 //! ```
 //! A relative `output` is relative to the working directory (like `--mesh-out`). Each line of the file holds one
 //! point at both resolutions: `energy_over_8pi_b` (fine mesh) and `energy_error_estimate` = |E_fine − E_coarse|
-//! (see `figures::morphology_figures` for the derivation), with the solver's diagnostics.
+//! (see `figures::morphology_figures` for the derivation), with the solver's diagnostics. Failed points are reported
+//! in the JSON (`"status": "failed"` with the error) and not written; the selection leaves out every (φs, v̄) at
+//! which an α is missing instead of choosing among the others.
 
 use std::path::PathBuf;
 
