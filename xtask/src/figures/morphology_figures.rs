@@ -83,7 +83,7 @@ pub const QUICK: SweepProfile = SweepProfile {
 };
 
 /// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.995 denser toward 1, t/R = 10⁻⁴, fine
-/// meshes of about 10⁴ facets.
+/// meshes of about 10⁴ facets (measured: target 2000 gives 6720 facets at α = 1, φs = 0.02, 25 s per relaxation).
 pub const FULL: SweepProfile = SweepProfile {
     name: "full",
     alphas: &[1.0, 1.1, 1.2, 1.4, 1.7, 2.1, 3.5],
@@ -91,8 +91,8 @@ pub const FULL: SweepProfile = SweepProfile {
     reduced_volumes: &[
         0.98, 0.983, 0.985, 0.987, 0.989, 0.99, 0.991, 0.992, 0.993, 0.994, 0.995,
     ],
-    facets: 2000,
-    coarse_facets: 500,
+    facets: 3000,
+    coarse_facets: 750,
     thickness_over_radius: 1e-4,
 };
 
@@ -397,7 +397,6 @@ pub(crate) fn selections(
 pub(super) struct SweepData {
     profile: SweepProfile,
     rows: Vec<Row>,
-    failed: Vec<(SweepPoint, String)>,
     missing: usize,
 }
 
@@ -488,7 +487,6 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
     Ok(SweepData {
         profile,
         rows,
-        failed,
         missing,
     })
 }
@@ -497,18 +495,15 @@ fn resolution_note(d: &SweepData) -> String {
     let mean =
         |col: &str| d.rows.iter().map(|r| r.get(col)).sum::<f64>() / d.rows.len().max(1) as f64;
     format!(
-        "{} profile: t/R = {:e}, fine meshes ≈{:.0} facets (target {}), error bars from a coarse mesh of ≈{:.0} facets; \
-         {} of {} points missing ({} failed in this run).{}",
+        "{} profile: t/R = {:e}, ≈{:.0} facets, error bars from ≈{:.0}-facet meshes; {}/{} points missing.{}",
         d.profile.name,
         d.profile.thickness_over_radius,
         mean("mesh_facets"),
-        d.profile.facets,
         mean("coarse_mesh_facets"),
         d.missing,
         d.missing + d.rows.len(),
-        d.failed.len(),
         if d.profile.name == "quick" {
-            " Reduced resolution: `--full` for the paper's."
+            " Reduced resolution (--full: the paper's)."
         } else {
             ""
         }
@@ -972,11 +967,10 @@ pub(super) fn fig4(opts: &Options, d: &SweepData, report: &mut Report) -> Result
     }
     csv.write(&opts.out.join("fig4_total_energy.csv"))?;
     let note = format!(
-        "B = {} kT, σ = {} kT/nm, D = {} µm (R/(B/σ) = {:.0}). {}",
+        "B = {} kT, σ = {} kT/nm, D = {} µm. {}",
         scale.bending_kt,
         scale.line_energy_kt_per_nm,
         scale.diameter_um,
-        scale.reduced_size(),
         resolution_note(d)
     );
     Figure {
@@ -1034,7 +1028,7 @@ pub(super) fn fig4(opts: &Options, d: &SweepData, report: &mut Report) -> Result
         .map(|s| (s.reduced_volume, s.solid_area_fraction))
         .collect();
     let bar_chart = Chart {
-        title: "Figure 4A-C bars: preferred shape".into(),
+        title: "Figure 4A-C bars: preferred shape (blank: an α failed)".into(),
         x_label: "reduced volume v̄".into(),
         y_label: "solid area fraction φs".into(),
         heatmap: Some(Heatmap {
