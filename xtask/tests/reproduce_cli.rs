@@ -8,9 +8,16 @@ fn xtask() -> Command {
 
 #[test]
 fn reproduce_figures_writes_data_and_report() {
+    // The phase, tension and mesh stages (seconds); the minimisation sweep behind
+    // Figures 3, 4, S3 and S4 (minutes) is exercised by `sweep_cli.rs`.
     let dir = std::env::temp_dir().join(format!("xtask-repro-{}", std::process::id()));
     let out = xtask()
-        .args(["reproduce-figures", "--out"])
+        .args([
+            "reproduce-figures",
+            "--only",
+            "fig1b,fig1c,fig5,fig2,figS5,work-precision,evolver",
+            "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
