@@ -431,6 +431,8 @@ pub struct EvolverRun {
     /// |our energy functional at Evolver's final positions − Evolver's energy| / Evolver's energy:
     /// checks that both programs minimise the same function.
     pub energy_check: Option<f64>,
+    /// Strain energy / (8πB) of the final positions, evaluated with our functional.
+    pub strain_over_8pi_b: Option<f64>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -544,6 +546,7 @@ impl EvolverRun {
             warnings: 0,
             positions: None,
             energy_check: None,
+            strain_over_8pi_b: None,
         }
     }
 }
@@ -643,6 +646,8 @@ pub struct OursRun {
     pub lowest_eigenvalue: Option<f64>,
     /// Integrated Gaussian curvature of the solid interior.
     pub solid_gaussian_curvature: Option<f64>,
+    /// Strain energy / (8πB) of the converged state.
+    pub strain_over_8pi_b: Option<f64>,
     /// Newton iterations over all stages (of a failed run: up to the failure).
     pub iterations: usize,
     /// Wall time over all stages, mesh included.
@@ -685,6 +690,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 constraint_residual: finite(s.constraint_residual),
                 lowest_eigenvalue: r.outcome.lowest_eigenvalue.and_then(finite),
                 solid_gaussian_curvature: finite(r.report.solid_gaussian_curvature),
+                strain_over_8pi_b: finite(r.report.strain_over_8pi_b),
                 iterations: r.iterations,
                 seconds: r.seconds,
             }
@@ -698,6 +704,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 constraint_residual: last.and_then(|s| finite(s.constraint_residual)),
                 lowest_eigenvalue: None,
                 solid_gaussian_curvature: None,
+                strain_over_8pi_b: None,
                 iterations: stage_iterations,
                 seconds,
             }
@@ -730,9 +737,9 @@ impl Row {
     }
 }
 
-/// Our energy functional (star_perp bending, strain with Y, ν = 0.4) at Evolver's final positions,
-/// relative to Evolver's final energy.
-fn energy_check(shared: &SharedStart, run: &EvolverRun, young: f64) -> Option<f64> {
+/// Our energy functional (star_perp bending, strain with Y, ν = 0.4) at Evolver's final positions:
+/// its difference from Evolver's final energy (relative) and its strain part / (8πB).
+fn energy_check(shared: &SharedStart, run: &EvolverRun, young: f64) -> Option<(f64, f64)> {
     use elastic::Functional as _;
     let x = run.positions.as_ref()?;
     let e = run.energy_over_8pi_b? * 8.0 * PI;
@@ -751,7 +758,11 @@ fn energy_check(shared: &SharedStart, run: &EvolverRun, young: f64) -> Option<f6
     )
     .ok()?;
     let ours = model.energy.value(x).ok()?;
-    finite(((ours - e) / e).abs())
+    let strain = model.strain.value(x).ok()?;
+    Some((
+        finite(((ours - e) / e).abs())?,
+        finite(strain / (8.0 * PI))?,
+    ))
 }
 
 /// Runs both programs on `p`, Evolver's files in `work`.
@@ -785,7 +796,10 @@ pub fn compare_point(
         protocol.timeout,
     )?;
     let mut evolver = evolver;
-    evolver.energy_check = energy_check(&shared, &evolver, young);
+    if let Some((check, strain)) = energy_check(&shared, &evolver, young) {
+        evolver.energy_check = Some(check);
+        evolver.strain_over_8pi_b = Some(strain);
+    }
     eprintln!(
         "  Surface Evolver: {}, E/8πB = {}, {} hessian_seek, {:.1} s; ours:",
         evolver.status.text(),
@@ -832,10 +846,10 @@ pub fn to_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "alpha,phi_s,reduced_volume,thickness_over_radius,target_facets,facets,vertices,timing_row,\
 ours_status,ours_energy_over_8pi_b,ours_step,ours_constraint_residual,ours_lowest_eigenvalue,\
-ours_solid_gaussian_curvature,ours_iterations,ours_seconds,\
+ours_solid_gaussian_curvature,ours_strain_over_8pi_b,ours_iterations,ours_seconds,\
 evolver_status,evolver_energy_over_8pi_b,evolver_step,evolver_scale,evolver_newton_total,\
 evolver_newton_final,evolver_seconds,evolver_cpu_seconds,evolver_met_step,evolver_constraint_residual,\
-evolver_warnings,evolver_energy_check,rel_diff_ours_minus_evolver\n",
+evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_minus_evolver\n",
     );
     for r in rows {
         let p = &r.point;
@@ -843,7 +857,7 @@ evolver_warnings,evolver_energy_check,rel_diff_ours_minus_evolver\n",
         let e = &r.evolver;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             p.alpha,
             p.phi_s,
             p.reduced_volume,
@@ -858,6 +872,7 @@ evolver_warnings,evolver_energy_check,rel_diff_ours_minus_evolver\n",
             cell(o.constraint_residual),
             cell(o.lowest_eigenvalue),
             cell(o.solid_gaussian_curvature),
+            cell(o.strain_over_8pi_b),
             o.iterations,
             o.seconds,
             quoted(&e.status.text()),
@@ -872,6 +887,7 @@ evolver_warnings,evolver_energy_check,rel_diff_ours_minus_evolver\n",
             cell(e.constraint_residual),
             e.warnings,
             cell(e.energy_check),
+            cell(e.strain_over_8pi_b),
             cell(r.rel_diff()),
         );
     }
@@ -957,6 +973,26 @@ on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
             sci(e.constraint_residual),
             r.rel_diff().map_or_else(|| "—".into(), |v| format!("{v:+.2e}")),
             ratio,
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nWhere the energy goes (both evaluated with our functionals): strain / 8πB of the final states \
+and our solid's integrated Gaussian curvature (angle deficits of the solid-interior vertices).\n\n\
+| α | φs | v̄ | t/R | ours strain/8πB | Evolver strain/8πB | ours ∫K dA, solid |\n|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for r in rows {
+        let p = &r.point;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:e} | {} | {} | {} |",
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            sci(r.ours.strain_over_8pi_b),
+            sci(r.evolver.strain_over_8pi_b),
+            sci(r.ours.solid_gaussian_curvature),
         );
     }
     let checks: Vec<f64> = rows.iter().filter_map(|r| r.evolver.energy_check).collect();
@@ -1154,6 +1190,7 @@ CONSTRAINTS 1.0 11.0000000011 4.0\nCLOCK 2.5\nWARNING 1825: Hessian not positive
                 constraint_residual: None,
                 lowest_eigenvalue: None,
                 solid_gaussian_curvature: None,
+                strain_over_8pi_b: None,
                 iterations: 40,
                 seconds: 1.0,
             },
