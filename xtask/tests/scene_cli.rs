@@ -62,10 +62,14 @@ fn readme_scene_example_reproduces_si_example() {
 
 #[test]
 fn every_example_scene_runs() {
+    // A fresh working directory: scenes that write results (the selection sweep's
+    // resumable CSV) must not find a previous run's file, nor leave one in the tree.
+    let work = std::env::temp_dir().join(format!("xtask-example-scenes-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
     for entry in std::fs::read_dir(scenes_dir()).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
-            let out = xtask().arg(&path).output().unwrap();
+            let out = xtask().current_dir(&work).arg(&path).output().unwrap();
             assert!(
                 out.status.success(),
                 "{}: {}",
@@ -75,6 +79,7 @@ fn every_example_scene_runs() {
             assert!(!out.stdout.is_empty());
         }
     }
+    std::fs::remove_dir_all(&work).unwrap();
 }
 
 /// z ≥ y_A = 0.95: no two-phase region on this tie line.
