@@ -280,6 +280,7 @@ struct Continuation<'a> {
     x: Vec<f64>,
     stages: Vec<StageRecord>,
     iterations: usize,
+    converged_once: bool,
 }
 
 impl Continuation<'_> {
@@ -352,8 +353,22 @@ impl Continuation<'_> {
         };
         observer(Progress::Stage(&rec));
         self.stages.push(rec);
-        if let Ok(out) = &result {
-            self.x.clone_from(&out.state.x);
+        match &result {
+            Ok(out) => {
+                self.x.clone_from(&out.state.x);
+                self.converged_once = true;
+            }
+            // Before any stage has converged there is no better warm start than the
+            // last accepted state of this one: the retry continues from it instead of
+            // from the start (measured: α = 3.5, φs = 0.08, v̄ = 0.985 descends from
+            // E/8πB 1.27 to 1.03 in the first 200 iterations, and every retry from the
+            // start threw that away).
+            Err(e @ MinimizeError::NotConverged { .. }) if !self.converged_once => {
+                if let Some(last) = e.last_state() {
+                    self.x.clone_from(&last.x);
+                }
+            }
+            Err(_) => {}
         }
         result
     }
@@ -581,6 +596,7 @@ fn relax_on(
         x,
         stages: Vec::new(),
         iterations: 0,
+        converged_once: false,
     };
     c.ramp_volume(v0, observer)?;
     c.ramp_young(y0, young, observer)?;
@@ -631,6 +647,7 @@ impl Relaxation {
             x: self.outcome.state.x.clone(),
             stages: Vec::new(),
             iterations: 0,
+            converged_once: true,
         };
         c.solver.set_settings(protocol.stage_settings.clone())?;
         let result = c
