@@ -256,9 +256,6 @@ pub struct Relaxation {
     /// saddle check ran. Negative only if the full-space polish of a mirror-reduced
     /// state failed or ended higher (then the state is a symmetric saddle).
     pub full_space_lowest_eigenvalue: Option<f64>,
-    /// Angle of the first mirror line of the symmetric step mode (0 or 30°); the
-    /// state's coordinates are rotated by −this about z relative to `mesh`.
-    pub mirror_angle: f64,
     /// Energies and geometry of the converged state.
     pub report: VesicleReport,
     /// The Young modulus of the converged state.
@@ -503,7 +500,7 @@ pub fn relax_composite(
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
-    let mut best = relax_on(protocol, mesh, 0.0, observer)?;
+    let mut best = relax_on(protocol, mesh, observer)?;
     // A mirror-reduced minimum is a critical point of the full problem. When the
     // full-space check finds a negative direction (the minimum breaks the mirror
     // symmetry), the state is polished in the full space with saddle escapes and
@@ -539,22 +536,11 @@ fn polish_in_full_space(
     Ok((problem, outcome, solver))
 }
 
-/// Rotates positions by −`angle` about z (the mirror lines at `angle` and
-/// `angle` + 90° become the coordinate axes).
-fn rotated(positions: &[nalgebra::Vector3<f64>], angle: f64) -> Vec<nalgebra::Vector3<f64>> {
-    let (c, s) = (angle.cos(), angle.sin());
-    positions
-        .iter()
-        .map(|p| nalgebra::Vector3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z))
-        .collect()
-}
-
-/// One run of the protocol on `mesh`, with the mirror planes of the symmetric step
-/// mode along the lines at `mirror_angle` and `mirror_angle` + 90°.
+/// One run of the protocol on `mesh` (mirror planes of the symmetric step mode: x = 0
+/// and y = 0).
 fn relax_on(
     protocol: &Protocol,
     mesh: CompositeMesh,
-    mirror_angle: f64,
     observer: &mut dyn FnMut(Progress),
 ) -> Result<Relaxation, MinimizeError> {
     let start = Instant::now();
@@ -571,15 +557,14 @@ fn relax_on(
     };
     let mut surface = mesh.surface.clone();
     surface
-        .set_positions(&rotated(&positions, mirror_angle))
+        .set_positions(&positions)
         .map_err(|e| MinimizeError::Mesh {
             reason: e.to_string(),
         })?;
-    let reference = rotated(&mesh.reference_positions, mirror_angle);
     let v0 = surface.reduced_volume();
     let mut problem = VesicleProblem::with_step_mode(
         &surface,
-        &reference,
+        &mesh.reference_positions,
         &params,
         v0.min(1.0),
         protocol.step_mode,
@@ -609,7 +594,6 @@ fn relax_on(
         problem,
         outcome,
         full_space_lowest_eigenvalue,
-        mirror_angle,
         report,
         young_modulus: young,
         stages,
