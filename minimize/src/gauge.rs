@@ -131,19 +131,7 @@ pub fn rigid_body_gauge(positions: &[f64], dim: usize) -> Result<Vec<usize>, Min
 pub fn rigid_body_constraints(
     positions: &[f64],
 ) -> Result<Vec<(crate::LinearFunction, f64, f64)>, MinimizeError> {
-    let modes = rigid_body_modes(positions, 3)?;
-    let xmax = positions
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(f64::MIN_POSITIVE);
-    Ok(modes
-        .into_iter()
-        .map(|m| {
-            let t: f64 = m.iter().zip(positions).map(|(a, b)| a * b).sum();
-            let scale = m.iter().map(|a| a.abs()).sum::<f64>() * xmax;
-            (crate::LinearFunction(m), t, scale.max(f64::MIN_POSITIVE))
-        })
-        .collect())
+    rigid_body_constraints_on(positions, &vec![true; positions.len() / 3])
 }
 
 /// [`rigid_body_constraints`] built on the vertices with `mask[v]` only: the centroid

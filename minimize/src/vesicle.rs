@@ -263,6 +263,20 @@ pub struct NormalFrames {
     fluid: Vec<bool>,
 }
 
+impl NormalFrames {
+    /// Normal-only frames on the fluid vertices of `surface`.
+    fn on(surface: &Surface) -> Self {
+        Self {
+            triangles: surface.triangles().to_vec(),
+            fluid: surface
+                .vertex_classes()
+                .iter()
+                .map(|c| *c == VertexClass::Fluid)
+                .collect(),
+        }
+    }
+}
+
 impl StepFrames for NormalFrames {
     fn dims(&self) -> Vec<usize> {
         self.fluid.iter().map(|f| if *f { 1 } else { 3 }).collect()
@@ -579,25 +593,14 @@ impl VesicleProblem {
                     target,
                     n as f64 * xmax,
                 )?;
-                let fluid = surface
-                    .vertex_classes()
-                    .iter()
-                    .map(|c| *c == VertexClass::Fluid)
-                    .collect();
                 problem.set_step_frames(Box::new(MirrorFrames {
-                    inner: NormalFrames {
-                        triangles: surface.triangles().to_vec(),
-                        fluid,
-                    },
+                    inner: NormalFrames::on(surface),
                     symmetry,
                 }))?;
             }
             StepMode::NormalFluid | StepMode::NormalFluidSolidGauge => {
-                let solid: Vec<bool> = surface
-                    .vertex_classes()
-                    .iter()
-                    .map(|c| *c != VertexClass::Fluid)
-                    .collect();
+                let frames = NormalFrames::on(surface);
+                let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
                 let gauge = if mode == StepMode::NormalFluidSolidGauge
                     && solid.iter().filter(|s| **s).count() >= 3
                 {
@@ -608,15 +611,7 @@ impl VesicleProblem {
                 for (f, t, scale) in gauge {
                     problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
                 }
-                let fluid = surface
-                    .vertex_classes()
-                    .iter()
-                    .map(|c| *c == VertexClass::Fluid)
-                    .collect();
-                problem.set_step_frames(Box::new(NormalFrames {
-                    triangles: surface.triangles().to_vec(),
-                    fluid,
-                }))?;
+                problem.set_step_frames(Box::new(frames))?;
             }
         }
         let mut star = vec![0.0; n];
