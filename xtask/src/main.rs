@@ -6,19 +6,9 @@
 //! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
 //! - `compare-minimizer [--out DIR] [--points quick|paper|smoke]`: our minimiser and Surface Evolver's relaxation side by side.
 
-mod error;
-mod evolver_relax;
-mod figures;
-mod output;
-mod peers;
-mod plot;
-mod render;
-mod report;
-mod scene;
-
 use std::path::PathBuf;
 
-use error::XtaskError;
+use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
 
 const USAGE: &str = "usage:
   cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
