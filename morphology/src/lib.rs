@@ -4,10 +4,12 @@
 //! - [`line_energy`]: σP/(8πB) of the eq M1 outline (eq M4) and the reduced size R/(B/σ).
 //! - [`selection`]: preferred shape at each (φs, v̄) with its distinguishability and a continuous optimum α*.
 //! - [`legendre`]: tension from the energy curves, τ = −∂E/∂A_fluid.
+//! - [`processing`]: the predicted processing space (Figure 2): the shape a membrane tension selects.
 
 pub mod error;
 pub mod legendre;
 pub mod line_energy;
+pub mod processing;
 pub mod selection;
 pub mod sweep;
 

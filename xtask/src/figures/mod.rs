@@ -3,6 +3,7 @@
 mod mesh_figures;
 pub(crate) mod morphology_figures;
 mod phase_figures;
+mod processing_figures;
 mod tension_figures;
 
 use std::{path::PathBuf, time::Instant};
@@ -19,6 +20,7 @@ pub const FIGURES: &[&str] = &[
     "fig1c",
     "fig5",
     "fig2",
+    "fig2-shapes",
     "figS5",
     "fig3",
     "fig4",
@@ -113,10 +115,11 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
             t.elapsed().as_secs_f64(),
         );
     }
+    let mut fig2_grids = None;
     if opts.wants("fig2") {
         let t = Instant::now();
         eprintln!("[fig2] tension over vesicle size and solid fraction");
-        tension_figures::fig2(opts, &mut report)?;
+        fig2_grids = Some(tension_figures::fig2(opts, &mut report)?);
         report.timing("fig2: tension grid", t.elapsed().as_secs_f64());
     }
     if opts.wants("figS5") {
@@ -125,8 +128,9 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
         mesh_figures::fig_s5(opts, &mut report)?;
         report.timing("figS5: composite meshes", t.elapsed().as_secs_f64());
     }
-    // Figures 3, 4 and S4 share one sweep; it runs only if one of them is requested.
-    if opts.wants("fig3") || opts.wants("fig4") || opts.wants("figS4") {
+    // Figures 3, 4, S4 and the predicted Figure 2 share one sweep; it runs only if one of them is requested.
+    if opts.wants("fig3") || opts.wants("fig4") || opts.wants("figS4") || opts.wants("fig2-shapes")
+    {
         eprintln!("[fig3] energy sweep over (α, φs, v̄)");
         let sweep = morphology_figures::fig3_sweep(opts, &mut report)?;
         if opts.wants("fig3") {
@@ -148,6 +152,16 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
             eprintln!("[figS4] state diagram over v̄ and R/(B/σ)");
             morphology_figures::fig_s4(opts, &sweep, &mut report)?;
             report.timing("figS4: state diagram", t.elapsed().as_secs_f64());
+        }
+        if opts.wants("fig2-shapes") {
+            let t = Instant::now();
+            eprintln!("[fig2-shapes] predicted shape classes over vesicle size and solid fraction");
+            let grids = match fig2_grids.take() {
+                Some(g) => g,
+                None => tension_figures::figure_2_grids()?,
+            };
+            processing_figures::fig2_shapes(opts, &sweep, &grids, &mut report)?;
+            report.timing("fig2-shapes: predicted shapes", t.elapsed().as_secs_f64());
         }
     }
     if opts.wants("figS3") {

@@ -400,6 +400,23 @@ pub(super) struct SweepData {
     missing: usize,
 }
 
+impl SweepData {
+    /// Every computed state as an [`EnergyPoint`] (energy and error estimate).
+    pub(super) fn energy_points(&self) -> Vec<EnergyPoint> {
+        self.rows.iter().map(Row::energy_point).collect()
+    }
+
+    /// The profile's resolution, for figure notes.
+    pub(super) fn note(&self) -> String {
+        resolution_note(self)
+    }
+
+    /// The profile's α grid.
+    pub(super) fn alphas(&self) -> &'static [f64] {
+        self.profile.alphas
+    }
+}
+
 /// Runs (or resumes) the Figure 3 sweep into `OUT/fig3_sweep.csv` and records its wall time.
 pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepData, XtaskError> {
     let profile = if opts.full { FULL } else { QUICK };
@@ -888,7 +905,7 @@ fn dphi(d: &SweepData, alpha: f64, phi: f64, v: f64) -> f64 {
 }
 
 /// Level boundaries between consecutive α of the grid, so that each band of a [`Heatmap`] is one α.
-fn alpha_levels(alphas: &[f64]) -> Vec<f64> {
+pub(super) fn alpha_levels(alphas: &[f64]) -> Vec<f64> {
     alphas.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect()
 }
 

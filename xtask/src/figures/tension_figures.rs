@@ -206,15 +206,25 @@ pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError
     Ok(())
 }
 
-/// Figure 2, lower panels: τ over (vesicle diameter, φs) during the paper's cooling, per composition, as filled
-/// contour bands.
-pub(super) fn fig2(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
-    let compute = |e: tension::TensionError| XtaskError::Compute(format!("Figure 2: {e}"));
+/// τ over (vesicle diameter, φs) at the moment each φs is reached during the paper's cooling, for the three
+/// compositions (φs levels every 0.01).
+pub(super) fn figure_2_grids() -> Result<Vec<tension::products::Figure2Grid>, XtaskError> {
     let solver = tension::SolverOptions {
         output_points: 721,
         ..tension::SolverOptions::with_rtol(1e-9)
     };
-    let grids = tension::products::figure_2_grid(0.01, &solver).map_err(compute)?;
+    tension::products::figure_2_grid(0.01, &solver)
+        .map_err(|e| XtaskError::Compute(format!("Figure 2: {e}")))
+}
+
+/// Figure 2, lower panels: τ over (vesicle diameter, φs) during the paper's cooling, per composition, as filled
+/// contour bands.
+/// Returns the grid, which the predicted shape classes (`fig2-shapes`) reuse.
+pub(super) fn fig2(
+    opts: &Options,
+    report: &mut Report,
+) -> Result<Vec<tension::products::Figure2Grid>, XtaskError> {
+    let grids = figure_2_grids()?;
     let mut csv = Csv::new(&[
         "dppc_wt_percent",
         "diameter_um",
@@ -283,5 +293,5 @@ pub(super) fn fig2(opts: &Options, report: &mut Report) -> Result<(), XtaskError
              large vesicles.\n\n{orientation}"
         ),
     );
-    Ok(())
+    Ok(grids)
 }
