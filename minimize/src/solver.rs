@@ -23,7 +23,9 @@ pub struct Settings {
     /// Converged when the full Newton step is below this (infinity norm, in the
     /// coordinates' units; SI section 4: 1e-9 with R = 1).
     pub step_tolerance: f64,
-    /// ... and the projected gradient ‖∇E + Cᵀν‖∞ is below this.
+    /// ... and the projected gradient ‖∇E + Cᵀν‖∞ is below this, or the energy decrease it
+    /// predicts along the Newton step, |pgᵀd|, is below the energy's rounding noise (no step
+    /// could lower the energy measurably).
     pub gradient_tolerance: f64,
     /// Constraints are restored to this relative residual after every step.
     pub constraint_tolerance: f64,
@@ -866,8 +868,14 @@ impl Minimizer {
             } else {
                 f64::NAN
             };
+            // Converged: the paper's step criterion, and a small projected gradient, or one whose
+            // first-order decrease along the step is below the energy's rounding noise (the
+            // gradient of a stiff solid can stay above an absolute tolerance at a point where no
+            // step can lower the energy measurably; issue 6's stiff cases at t/R = 1e-3).
+            let at_rounding_floor =
+                newton_step.is_finite() && dot(&pg, &d).abs() <= Self::energy_noise(problem, x);
             if newton_step <= self.settings.step_tolerance
-                && gradient <= self.settings.gradient_tolerance
+                && (gradient <= self.settings.gradient_tolerance || at_rounding_floor)
             {
                 // Converged: take the (tiny) final step and stop.
                 let mut xt = x.clone();
@@ -915,7 +923,13 @@ impl Minimizer {
                 for (di, w) in d.iter_mut().zip(&self.assembly.metric) {
                     *di /= w;
                 }
-                let alpha0 = (gradient_alpha * 4.0).min(1e6);
+                // After a failed gradient search, start the next one afresh (a zero start would
+                // "accept" a zero step forever).
+                let alpha0 = if gradient_alpha > 0.0 {
+                    (gradient_alpha * 4.0).min(1e6)
+                } else {
+                    1.0
+                };
                 accepted = self.line_search(problem, x, energy, &pg, &d, alpha0, false)?;
                 gradient_alpha = accepted
                     .as_ref()
@@ -1004,7 +1018,7 @@ impl Minimizer {
         tolerate_noise: bool,
     ) -> Result<Option<(f64, Vec<f64>, f64)>, MinimizeError> {
         let slope = dot(pg, d);
-        if !(slope < 0.0) {
+        if !(slope < 0.0 && alpha0 > 0.0) {
             return Ok(None);
         }
         let dmax = norm_inf(d);

@@ -510,3 +510,49 @@ fn minimizer_refuses_a_different_problem() {
         })
     ));
 }
+
+/// A stiff quadratic (curvature ~1e12, like the solid's strain at small t/R) whose projected
+/// gradient cannot reach the absolute tolerance 1e-6 in floating point: Ax − b keeps a rounding
+/// residual of order ulp(1e12) ~ 1e-4 at every representable x near the minimum. The Newton
+/// step there is far below 1e-9 and the decrease it predicts is below the energy's rounding
+/// noise, so the state is converged, instead of a stall that ends in `NotConverged` (as the
+/// composite point α = 1, φs = 0.02, v̄ = 0.99 at t/R = 1e-3 did after 200 iterations).
+#[test]
+fn stiff_quadratic_at_the_rounding_floor_is_converged() {
+    let n = 40;
+    let k = 1.0e12;
+    let mut entries = Vec::new();
+    for i in 0..n {
+        entries.push((i, i, k * (4.0 + (i % 7) as f64 / 3.0)));
+        if i + 1 < n {
+            entries.push((i + 1, i, -k / 3.0));
+        }
+    }
+    let target: Vec<f64> = (0..n).map(|i| 2.0 + (i as f64 * 0.37).sin()).collect();
+    let probe = Quadratic {
+        n,
+        entries: entries.clone(),
+        b: vec![0.0; n],
+    };
+    let b = probe.dense() * DVector::from_column_slice(&target);
+    let q = Quadratic {
+        n,
+        entries,
+        b: b.iter().copied().collect(),
+    };
+    let mut p = Problem::new(n).unwrap();
+    p.add_term("stiff", Box::new(q), 1.0).unwrap();
+    let settings = Settings::default();
+    let mut solver = Minimizer::new(&p, settings.clone()).unwrap();
+    let out = solver.minimize(&p, &vec![1.0; n]).unwrap();
+    assert!(
+        out.state.gradient > settings.gradient_tolerance,
+        "the test needs a gradient above the tolerance at the floor: {}",
+        out.state.gradient
+    );
+    assert!(out.state.step <= settings.step_tolerance);
+    assert!(out.iterations <= 5, "iterations {}", out.iterations);
+    for (x, t) in out.state.x.iter().zip(&target) {
+        assert!((x - t).abs() < 1e-12, "{x} vs {t}");
+    }
+}
