@@ -72,6 +72,10 @@ pub struct SweepProfile {
 /// The default (quick) profile: a coarse grid that runs in a few minutes on 2 cores. α = 3.5 is left out: with the
 /// current protocol one α = 3.5 point takes minutes at these meshes, or fails (measured: 816 s, then a typed
 /// continuation failure, at 200 target facets).
+///
+/// v̄ stops at 0.995 because a closed mesh of N facets with a flat patch cannot be inflated beyond about
+/// v̄ ≈ 1 − 7.5/N (measured: the 200-target error mesh, ~1.9·10³ facets, sticks at v̄ ≈ 0.996; the 800-target
+/// mesh, ~5·10³ facets, at ≈ 0.9985), and near that limit the mesh, not the physics, sets the energy.
 pub const QUICK: SweepProfile = SweepProfile {
     name: "quick",
     alphas: &[1.0, 1.4, 2.1],
@@ -82,17 +86,19 @@ pub const QUICK: SweepProfile = SweepProfile {
     thickness_over_radius: 1e-3,
 };
 
-/// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.995 denser toward 1, t/R = 10⁻⁴, fine
-/// meshes of about 10⁴ facets (measured: target 2000 gives 6720 facets at α = 1, φs = 0.02, 25 s per relaxation).
+/// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.998 denser toward 1 (the paper: 0.98-1.00;
+/// the compact shape's energy diverges within it: E/8πB = 1.13, 2.51, 324 at v̄ = 0.995, 0.997, 0.999 for α = 1,
+/// φs = 0.08), t/R = 10⁻⁴, fine meshes of about 10⁴ facets (measured: target 2000 gives 6720 facets at α = 1,
+/// φs = 0.02, 25 s per relaxation). The error meshes (target 1500) must still reach v̄ = 0.998 (quick profile's note).
 pub const FULL: SweepProfile = SweepProfile {
     name: "full",
     alphas: &[1.0, 1.1, 1.2, 1.4, 1.7, 2.1, 3.5],
     solid_area_fractions: &[0.02, 0.04, 0.08],
     reduced_volumes: &[
-        0.98, 0.983, 0.985, 0.987, 0.989, 0.99, 0.991, 0.992, 0.993, 0.994, 0.995,
+        0.98, 0.983, 0.985, 0.987, 0.99, 0.992, 0.994, 0.995, 0.996, 0.997, 0.998,
     ],
     facets: 3000,
-    coarse_facets: 750,
+    coarse_facets: 1500,
     thickness_over_radius: 1e-4,
 };
 
