@@ -287,8 +287,7 @@ pub(super) fn fig2_shapes(
         }
     };
     let note = format!(
-        "B = 25 kT, σ = 1 kT/nm; τ from 0.3 °C/min cooling (Figure 2, lower) mapped to v̄ on the α = {} curve; \
-         tensions above the sweep's take its most inflated state. {}",
+        "τ of Figure 2 (lower) → reduced volume on the α = {} curve; B = 25 kT, σ = 1 kT/nm. {}",
         landscape.alphas()[0],
         sweep.note()
     );
@@ -321,7 +320,7 @@ pub(super) fn fig2_shapes(
                 )
             })
             .collect(),
-        note: format!("{note} σ* = 0: no shape has a lower elastic energy than the compact one."),
+        note: format!("σ* = 0: no shape has a lower elastic energy than the compact one. {note}"),
     }
     .save(&opts.out.join("fig2_critical_line_energy"))?;
     let phis = panels.first().map_or(String::new(), |p| {
