@@ -68,12 +68,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (e[2] - e_inf).abs()
             );
         }
-        None => println!(
-            "no monotone convergence: differences {:.2e}, {:.2e}; error estimate |E₂ − E₃| = {:.2e}",
-            e[0] - e[1],
-            e[1] - e[2],
-            (e[1] - e[2]).abs()
-        ),
+        None => {
+            let q = (e[0] - e[1]) / (e[1] - e[2]);
+            let why = if q.is_finite() && q > 0.0 {
+                "monotone, but the observed order is outside [0.25, 6] (pre-asymptotic levels)"
+            } else {
+                "the differences change sign (no monotone convergence)"
+            };
+            println!(
+                "{why}: differences {:.2e}, {:.2e}; error estimate |E₂ − E₃| = {:.2e}; with order 2, \
+                 E∞/8πB = {:.8}",
+                e[0] - e[1],
+                e[1] - e[2],
+                (e[1] - e[2]).abs(),
+                e[2] - (e[1] - e[2]) * h[2].powi(2) / (h[1].powi(2) - h[2].powi(2))
+            )
+        }
     }
     Ok(())
 }
