@@ -94,3 +94,74 @@ fn unknown_figure_is_a_usage_error() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown figure `fig9`"));
 }
+
+/// The figures built on the Figure 3 sweep (3, 4, S4 and the predicted Figure 2) from a finished quick sweep: the
+/// results file of a real quick run (`tests/data/quick_fig3_sweep.csv`, written by this code) is put where the run
+/// resumes, so no point is recomputed and the test takes seconds.
+#[test]
+fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
+    let dir = std::env::temp_dir().join(format!("xtask-repro-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fixture =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/quick_fig3_sweep.csv");
+    std::fs::copy(&fixture, dir.join("fig3_sweep.csv")).unwrap();
+    let out = xtask()
+        .args([
+            "reproduce-figures",
+            "--only",
+            "fig3,fig4,figS4,fig2-shapes",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("ETA"), "no point was recomputed: {stderr}");
+    let csv = std::fs::read_to_string(dir.join("fig2_predicted_shapes.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "dppc_wt_percent,diameter_um,solid_area_fraction,tension_mn_per_m,reduced_tension,reduced_volume,\
+         inflation,preferred_alpha,distinguishable,margin_over_8pi_b,critical_line_energy_kt_per_nm"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    // 3 compositions × 12 diameters × the φs levels 0.02-0.08 of the tension grid that the sweep covers.
+    assert_eq!(rows.len(), 3 * 12 * 7);
+    for r in &rows {
+        assert!(r.iter().all(|v| v.is_finite()), "{r:?}");
+        assert!([30.0, 50.0, 70.0].contains(&r[0]));
+        assert!((0.02..=0.08 + 1e-12).contains(&r[2]));
+        assert!(r[3] > 0.0 && r[4] > 0.0, "taut vesicles: {r:?}");
+        assert!((0.985..=0.995).contains(&r[5]));
+        assert!([-1.0, 0.0, 1.0].contains(&r[6]));
+        assert!([1.0, 1.4, 2.1].contains(&r[7]));
+        assert!(r[10] >= 0.0);
+        // The reduced tension is τR²/B with R = D/2 and B = 25 kT (kT at 25 °C).
+        let unit = 25.0 * 1.380_649e-23 * 298.15 / (0.5 * r[1] * 1e-6_f64).powi(2) * 1e3;
+        assert!((r[4] * unit / r[3] - 1.0).abs() < 1e-9, "{r:?}");
+    }
+    for stem in [
+        "fig2_predicted_shapes",
+        "fig2_critical_line_energy",
+        "fig3_elastic_energy",
+        "fig4abc_total_energy",
+        "figS4_state_diagram",
+    ] {
+        let png = std::fs::read(dir.join(format!("{stem}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG"), "{stem}.png is a PNG");
+    }
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let section = report
+        .split("## Figure 2, predicted")
+        .nth(1)
+        .expect("the predicted Figure 2 section");
+    for statement in ["30 wt%", "50 wt%", "70 wt%", "small (about 10 µm) vesicles"] {
+        assert!(section.contains(statement), "{statement}: {section}");
+    }
+    assert!(report.contains("## Figure 3: trends checked"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
