@@ -86,16 +86,18 @@ pub const QUICK: SweepProfile = SweepProfile {
     thickness_over_radius: 1e-3,
 };
 
-/// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.998 denser toward 1 (the paper: 0.98-1.00;
+/// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.999 denser toward 1 (the paper: 0.98-1.00;
 /// the compact shape's energy diverges within it: E/8πB = 1.13, 2.51, 324 at v̄ = 0.995, 0.997, 0.999 for α = 1,
 /// φs = 0.08), t/R = 10⁻⁴, fine meshes of about 10⁴ facets (measured: target 2000 gives 6720 facets at α = 1,
-/// φs = 0.02, 25 s per relaxation). The error meshes (target 1500) must still reach v̄ = 0.998 (quick profile's note).
+/// φs = 0.02, 25 s per relaxation). The error meshes (target 1500, about 5-8·10³ facets) must still reach v̄ = 0.999
+/// (quick profile's note); measured: they do for α = 1 and 2.1 at φs = 0.08 and α = 1 at φs = 0.02, with energies
+/// 447, 3.3 and 1.033 against 324, 1.2 and 1.017 on the fine meshes, so the error bars there are large.
 pub const FULL: SweepProfile = SweepProfile {
     name: "full",
     alphas: &[1.0, 1.1, 1.2, 1.4, 1.7, 2.1, 3.5],
     solid_area_fractions: &[0.02, 0.04, 0.08],
     reduced_volumes: &[
-        0.98, 0.983, 0.985, 0.987, 0.99, 0.992, 0.994, 0.995, 0.996, 0.997, 0.998,
+        0.98, 0.983, 0.985, 0.987, 0.99, 0.992, 0.994, 0.995, 0.997, 0.998, 0.999,
     ],
     facets: 3000,
     coarse_facets: 1500,
