@@ -332,8 +332,8 @@ fn tension_summary(t: &tension::TensionSummary) -> String {
 
 #[cfg(test)]
 mod robustness {
-    //! Property tests standing in for a fuzz target (cargo-fuzz needs a nightly toolchain, which this machine
-    //! cannot fetch): random and mutated scene files never panic, and every failure is a typed error.
+    //! Property tests next to the cargo-fuzz targets of `fuzz/` (which need nightly, so CI runs these instead):
+    //! random and mutated scene files never panic, and every failure is a typed error.
     use super::*;
     use proptest::prelude::*;
 
