@@ -133,7 +133,8 @@ fn prolate_start(subdivisions: u32) -> mesh::Surface {
 /// A fluid vesicle at v̄ = 0.9 with normal-only fluid steps converges to the paper's
 /// criterion (Newton step below 1e-9, SI section 4) at a minimum (lowest constrained
 /// eigenvalue positive), to the prolate shape (one long axis), with E/(8πB) between
-/// the sphere's 1 and the start. 1280 facets: measured E/(8πB) = 1.19270, 9 iterations.
+/// the sphere's 1 and the start. 1280 facets: measured E/(8πB) = 1.1926865, 5 iterations (Surface Evolver on the
+/// same mesh: 1.1927288, `tests/tests/fluid_evolver.rs`).
 #[test]
 fn fluid_vesicle_at_reduced_volume_0p9_relaxes_to_a_prolate_minimum() {
     let surface = prolate_start(3);
