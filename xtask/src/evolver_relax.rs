@@ -28,6 +28,23 @@
 //!
 //! The datafile (`mesh::io::write_fe`), the command script and Evolver's full output of every point
 //! are kept in `DIR/minimizer_vs_evolver/<point>/` for inspection and re-runs.
+//!
+//! `--cross-start` asks whether each program's final state is a converged state of the other
+//! (issue 6, item 2: "within 1 % of Evolver where it converges"). After the comparison of a point:
+//! 1. *Evolver from our minimum*: our final positions, with the same flat reference (form factors)
+//!    and targets, are written as a datafile at the target Y and Evolver runs only its final stage,
+//!    up to [`EvolverProtocol::final_newton`] `hessian_seek` to the 10⁻⁹ step ([`cross_start_script`]:
+//!    no `V` and no conjugate-gradient steps, which would move the vertices before the test). Its
+//!    `total_energy` before the first iteration equals ours when both evaluate the same function
+//!    (paper eqs M2–M3).
+//! 2. *Ours from Evolver's final state*: our final stage (the protocol's [`minimize::Settings`],
+//!    10⁻⁹ step and saddle check, [`CROSS_START_ITERATIONS`] iterations) from Evolver's final
+//!    positions of the comparison run, in the full space with normal-only fluid steps
+//!    ([`minimize::StepMode::NormalFluidSolidGauge`], the mode of the protocol's full-space polish:
+//!    Evolver's state has no mirror symmetry to 10⁻⁹).
+//!
+//! Both go to `DIR/minimizer_cross_start.{md,csv}`; Evolver's files of step 1 are in
+//! `DIR/minimizer_vs_evolver/<point>/from_ours/`.
 
 use std::{
     f64::consts::PI,
@@ -57,6 +74,10 @@ pub enum PointSet {
     /// facets) with a short Evolver budget (30 final Newton iterations, 60 s), for the command-line
     /// test.
     Smoke,
+    /// The four points of `Paper` where Surface Evolver met the 10⁻⁹ step in the measured comparison
+    /// (t/R = 10⁻⁴, target 2500): (α, φs, v̄) = (1.4, 0.02, 0.985), (2.1, 0.02, 0.985),
+    /// (2.1, 0.08, 0.985), (2.1, 0.02, 0.995); no timing row. The set of `--cross-start`.
+    Converged,
 }
 
 impl PointSet {
@@ -65,8 +86,9 @@ impl PointSet {
             "quick" => Ok(Self::Quick),
             "paper" => Ok(Self::Paper),
             "smoke" => Ok(Self::Smoke),
+            "converged" => Ok(Self::Converged),
             other => Err(XtaskError::Usage(format!(
-                "`--points` = `{other}` is invalid: expected `quick`, `paper` or `smoke`"
+                "`--points` = `{other}` is invalid: expected `quick`, `paper`, `smoke` or `converged`"
             ))),
         }
     }
@@ -76,6 +98,7 @@ impl PointSet {
             Self::Quick => "quick",
             Self::Paper => "paper",
             Self::Smoke => "smoke",
+            Self::Converged => "converged",
         }
     }
 }
@@ -138,7 +161,7 @@ pub fn timing_point() -> Point {
     }
 }
 
-/// The points of `set`, the timing row first (except for `Smoke`).
+/// The points of `set`, the timing row first (except for `Smoke` and `Converged`).
 pub fn points(set: PointSet) -> Vec<Point> {
     let grid = |alphas: &[f64], phis: &[f64], vs: &[f64], t: f64, target: usize| {
         // v̄ outermost and α innermost, so that an interrupted run has every α of Figure 3 first.
@@ -173,6 +196,15 @@ pub fn points(set: PointSet) -> Vec<Point> {
                 2500,
             ))
             .collect(),
+        PointSet::Converged => [
+            (1.4, 0.02, 0.985),
+            (2.1, 0.02, 0.985),
+            (2.1, 0.08, 0.985),
+            (2.1, 0.02, 0.995),
+        ]
+        .iter()
+        .flat_map(|&(a, phi, v)| grid(&[a], &[phi], &[v], 1e-4, 2500))
+        .collect(),
         PointSet::Smoke => vec![Point {
             thickness_over_radius: 1e-3,
             target_facets: 300,
@@ -269,6 +301,18 @@ impl SharedStart {
     /// quantities (bending with modulus 2B, strain with modulus Y₀, the two fixed areas) and the
     /// target volume.
     pub fn datafile(&self, initial_young: f64, poisson_ratio: f64) -> Result<String, XtaskError> {
+        self.datafile_at(&self.start, initial_young, poisson_ratio)
+    }
+
+    /// As [`Self::datafile`] with the vertices at `positions` (one per vertex of the mesh) and the
+    /// strain modulus `young`; the solid's form factors stay those of the flat reference.
+    pub fn datafile_at(
+        &self,
+        positions: &[nalgebra::Vector3<f64>],
+        young: f64,
+        poisson_ratio: f64,
+    ) -> Result<String, XtaskError> {
+        let initial_young = young;
         let mut header = String::new();
         let _ = writeln!(header, "define vertex attribute ox real[3]");
         let _ = writeln!(
@@ -299,7 +343,7 @@ impl SharedStart {
         };
         let mut surface = self.mesh.surface.clone();
         surface
-            .set_positions(&self.start)
+            .set_positions(positions)
             .map_err(|e| XtaskError::Compute(format!("start positions: {e}")))?;
         let mut out = Vec::new();
         mesh::io::write_fe(
@@ -313,6 +357,37 @@ impl SharedStart {
     }
 }
 
+/// Settings and procedures shared by [`evolver_script`] and [`cross_start_script`]: Evolver's
+/// defaults kept (`hessian_normal on`, `check_increase off`), conjugate gradient on, `fluid_average`
+/// (`V` with the solid fixed) and `newton` (one `hessian_seek` that prints its `NEWTON` line and the
+/// full Newton step, displacement / `last_hessian_scale`).
+const SCRIPT_DEFINITIONS: &str = "set facet tension 0
+hessian_normal on
+check_increase off
+conj_grad on
+newton_total := 0
+full_step := 1e300
+moved := 0
+blown := 0
+fluid_average := { foreach facet ff where is_solid == 1 do { foreach ff.vertex vv do fix vv }; V; unfix vertex }
+save_positions := { foreach vertex vv do { vv.ox[1] := vv.x; vv.ox[2] := vv.y; vv.ox[3] := vv.z } }
+newton := {
+  save_positions;
+  hessian_seek;
+  newton_total := newton_total + 1;
+  moved := max(vertex, maximum(abs(x - ox[1]), maximum(abs(y - ox[2]), abs(z - ox[3]))));
+  if last_hessian_scale > 0 then full_step := moved / last_hessian_scale else full_step := 1e300;
+  if !(total_energy < 1e7) then blown := 1;
+  printf \"NEWTON %g %d %.17e %.17e %.17e\\n\", lastic.modulus, newton_total, total_energy, moved, last_hessian_scale
+}";
+
+/// The end of every script: the `FINAL`, `CONSTRAINTS`, `CLOCK` and `VERTEX` lines, then `quit`.
+const SCRIPT_REPORT: &str = "printf \"FINAL %.17e %.17e %.17e %d %d %d\\n\", total_energy, full_step, last_hessian_scale, newton_total, nk, blown
+printf \"CONSTRAINTS %.17e %.17e %.17e\\n\", sarea.value, farea.value, body[1].volume
+printf \"CLOCK %.6f\\n\", clock
+foreach vertex vv do printf \"VERTEX %d %.17e %.17e %.17e\\n\", vv.id, vv.x, vv.y, vv.z
+quit";
+
 /// The Surface Evolver command script of [`EvolverProtocol`] for target Young modulus `young`.
 ///
 /// It prints one machine-readable line per Newton iteration
@@ -323,26 +398,7 @@ pub fn evolver_script(protocol: &EvolverProtocol, young: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "// Surface Evolver protocol of SI section 4 step 5: Y ramp, g + hessian_seek, V.
-set facet tension 0
-hessian_normal on
-check_increase off
-conj_grad on
-newton_total := 0
-full_step := 1e300
-moved := 0
-blown := 0
-fluid_average := {{ foreach facet ff where is_solid == 1 do {{ foreach ff.vertex vv do fix vv }}; V; unfix vertex }}
-save_positions := {{ foreach vertex vv do {{ vv.ox[1] := vv.x; vv.ox[2] := vv.y; vv.ox[3] := vv.z }} }}
-newton := {{
-  save_positions;
-  hessian_seek;
-  newton_total := newton_total + 1;
-  moved := max(vertex, maximum(abs(x - ox[1]), maximum(abs(y - ox[2]), abs(z - ox[3]))));
-  if last_hessian_scale > 0 then full_step := moved / last_hessian_scale else full_step := 1e300;
-  if !(total_energy < 1e7) then blown := 1;
-  printf \"NEWTON %g %d %.17e %.17e %.17e\\n\", lastic.modulus, newton_total, total_energy, moved, last_hessian_scale
-}}"
+        "// Surface Evolver protocol of SI section 4 step 5: Y ramp, g + hessian_seek, V.\n{SCRIPT_DEFINITIONS}"
     );
     let stages = protocol.young_stages(young);
     let last = stages.len() - 1;
@@ -365,13 +421,41 @@ printf \"STAGE %g %.17e %d\\n\", lastic.modulus, total_energy, nk",
             g = protocol.gradient_steps,
         );
     }
+    let _ = writeln!(s, "{SCRIPT_REPORT}");
+    s
+}
+
+/// The command script of `--cross-start` step 1: Surface Evolver's final stage only, at the target
+/// Young modulus `young`, from the positions of the datafile (our minimum). It prints
+/// `START energy solid fluid volume` (the energy and constraint values before any move), then runs
+/// one gradient iteration at scale 0 (`m 0; g 1`: `hessian_seek` needs the pressures a regular
+/// iteration sets, "ERROR 1606: Pressures invalid"; at scale 0 it only projects onto the
+/// constraints, which our state meets to 10⁻¹²), then at most [`EvolverProtocol::final_newton`]
+/// `hessian_seek` until the full Newton step is below [`EvolverProtocol::step_tolerance`] or an
+/// iteration does not move (`hessian_seek` found no descent along its direction: every further one
+/// is the same), then the lines of [`evolver_script`] and `MOVES n step`: the iterations that moved
+/// and the full Newton step of the last of them. No `V` and no conjugate-gradient steps: both would
+/// move the vertices before the test.
+pub fn cross_start_script(protocol: &EvolverProtocol, young: f64) -> String {
+    let mut s = String::new();
     let _ = writeln!(
         s,
-        "printf \"FINAL %.17e %.17e %.17e %d %d %d\\n\", total_energy, full_step, last_hessian_scale, newton_total, nk, blown
-printf \"CONSTRAINTS %.17e %.17e %.17e\\n\", sarea.value, farea.value, body[1].volume
-printf \"CLOCK %.6f\\n\", clock
-foreach vertex vv do printf \"VERTEX %d %.17e %.17e %.17e\\n\", vv.id, vv.x, vv.y, vv.z
-quit"
+        "// Surface Evolver's final stage (SI section 4 step 5) from our minimum: hessian_seek only.
+{SCRIPT_DEFINITIONS}
+lastic.modulus := {young:.17e}
+printf \"START %.17e %.17e %.17e %.17e\\n\", total_energy, sarea.value, farea.value, body[1].volume
+m 0
+g 1
+nk := 0
+moves := 0
+moved_step := 1e300
+stuck := 0
+while nk < {budget} && full_step >= {tol:e} && blown == 0 && stuck == 0 do {{ newton; nk := nk + 1; if moved > 0 && last_hessian_scale > 0 then {{ moves := moves + 1; moved_step := full_step }} else stuck := 1 }}
+printf \"STAGE %g %.17e %d\\n\", lastic.modulus, total_energy, nk
+printf \"MOVES %d %.17e\\n\", moves, moved_step
+{SCRIPT_REPORT}",
+        budget = protocol.final_newton,
+        tol = protocol.step_tolerance,
     );
     s
 }
@@ -433,6 +517,14 @@ pub struct EvolverRun {
     pub energy_check: Option<f64>,
     /// Strain energy / (8πB) of the final positions, evaluated with our functional.
     pub strain_over_8pi_b: Option<f64>,
+    /// `total_energy` / (8πB) before the first move, when the script prints it
+    /// ([`cross_start_script`]'s `START` line).
+    pub start_energy_over_8pi_b: Option<f64>,
+    /// Largest relative residual of A_solid, A_fluid, V before the first move (`START` line).
+    pub start_constraint_residual: Option<f64>,
+    /// [`cross_start_script`]'s `MOVES` line: the `hessian_seek` iterations that moved the vertices
+    /// and the full Newton step of the last of them (`None` if none moved).
+    pub moves: Option<(usize, Option<f64>)>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -547,6 +639,9 @@ impl EvolverRun {
             positions: None,
             energy_check: None,
             strain_over_8pi_b: None,
+            start_energy_over_8pi_b: None,
+            start_constraint_residual: None,
+            moves: None,
         }
     }
 }
@@ -559,6 +654,14 @@ pub fn parse_output(text: &str, targets: [f64; 3], step_tolerance: f64) -> Evolv
     let mut last_newton: Option<(f64, f64, f64)> = None;
     let mut final_seen = false;
     let mut vertices: Vec<Option<[f64; 3]>> = Vec::new();
+    let residual = |values: [&str; 3]| {
+        let r = values
+            .iter()
+            .zip(targets)
+            .map(|(v, t)| ((num(v) - t) / t).abs())
+            .fold(0.0f64, |m, r| if r.is_nan() { f64::NAN } else { m.max(r) });
+        finite(r)
+    };
     for line in text.lines() {
         let w: Vec<&str> = line.split_whitespace().collect();
         if line.contains("WARNING") || line.contains("ERROR") {
@@ -589,13 +692,14 @@ pub fn parse_output(text: &str, targets: [f64; 3], step_tolerance: f64) -> Evolv
                     EvolverStatus::Budget
                 };
             }
-            ["CONSTRAINTS", a, b, c] => {
-                let r = [num(a), num(b), num(c)]
-                    .iter()
-                    .zip(targets)
-                    .map(|(v, t)| ((v - t) / t).abs())
-                    .fold(0.0f64, |m, r| if r.is_nan() { f64::NAN } else { m.max(r) });
-                run.constraint_residual = finite(r);
+            ["CONSTRAINTS", a, b, c] => run.constraint_residual = residual([a, b, c]),
+            ["MOVES", k, step] => {
+                let step = finite(num(step)).filter(|s| *s < 1e299);
+                run.moves = k.parse().ok().map(|k| (k, step));
+            }
+            ["START", e, a, b, c] => {
+                run.start_energy_over_8pi_b = finite(num(e) / (8.0 * PI));
+                run.start_constraint_residual = residual([a, b, c]);
             }
             ["CLOCK", c] => run.cpu_seconds = finite(num(c)),
             ["VERTEX", id, x, y, z] => {
@@ -652,6 +756,8 @@ pub struct OursRun {
     pub iterations: usize,
     /// Wall time over all stages, mesh included.
     pub seconds: f64,
+    /// Final vertex positions (flat, 3 per vertex) of the converged state.
+    pub positions: Option<Vec<f64>>,
 }
 
 /// Runs [`minimize::relax_composite`] on `p` and checks that it minimised the mesh of `shared`.
@@ -693,6 +799,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 strain_over_8pi_b: finite(r.report.strain_over_8pi_b),
                 iterations: r.iterations,
                 seconds: r.seconds,
+                positions: Some(s.x.clone()),
             }
         }
         Err(e) => {
@@ -707,6 +814,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 strain_over_8pi_b: None,
                 iterations: stage_iterations,
                 seconds,
+                positions: None,
             }
         }
     }
@@ -772,7 +880,17 @@ pub fn compare_point(
     protocol: &EvolverProtocol,
     work: &Path,
 ) -> Result<Row, XtaskError> {
-    let shared = SharedStart::new(p)?;
+    compare_on(p, &SharedStart::new(p)?, exe, protocol, work)
+}
+
+/// [`compare_point`] on the mesh and start `shared` of `p`.
+pub fn compare_on(
+    p: &Point,
+    shared: &SharedStart,
+    exe: &Path,
+    protocol: &EvolverProtocol,
+    work: &Path,
+) -> Result<Row, XtaskError> {
     let young = 1.0 / (p.thickness_over_radius * p.thickness_over_radius);
     let stages = protocol.young_stages(young);
     let dir = work.join(p.label());
@@ -796,7 +914,7 @@ pub fn compare_point(
         protocol.timeout,
     )?;
     let mut evolver = evolver;
-    if let Some((check, strain)) = energy_check(&shared, &evolver, young) {
+    if let Some((check, strain)) = energy_check(shared, &evolver, young) {
         evolver.energy_check = Some(check);
         evolver.strain_over_8pi_b = Some(strain);
     }
@@ -807,7 +925,7 @@ pub fn compare_point(
         evolver.newton_total,
         evolver.seconds
     );
-    let ours = run_ours(p, &shared);
+    let ours = run_ours(p, shared);
     eprintln!(
         "  ours: {}, E/8πB = {}, step {}, {} iterations, {:.1} s",
         ours.error.as_deref().unwrap_or("converged"),
@@ -1014,10 +1132,568 @@ projections not converging in 10 steps); its logs are in `minimizer_vs_evolver/<
     s
 }
 
+/// Two final energies count as the same minimum when they differ by at most this, relative.
+pub const SAME_MINIMUM: f64 = 1e-6;
+
+/// Iteration budget of our final stage from Evolver's state: the protocol's final settings have 200,
+/// enough from a converged stiffness stage (3 iterations in the smoke run) but not from a state whose
+/// strain is unrelaxed (measured on the smoke point: 257 iterations to the 10⁻⁹ step).
+pub const CROSS_START_ITERATIONS: usize = 1000;
+
+/// Our final stage started from another program's final state (`--cross-start` step 2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OursFromEvolver {
+    /// `None` when converged, else the typed error's message.
+    pub error: Option<String>,
+    /// E/(8πB) of the start (Evolver's final positions), with our functional.
+    pub start_energy_over_8pi_b: Option<f64>,
+    /// E/(8πB) of the converged state, or of the last accepted state when `error` is set.
+    pub energy_over_8pi_b: Option<f64>,
+    /// Last full Newton step (infinity norm).
+    pub step: Option<f64>,
+    /// Lowest eigenvalue of the constrained Hessian (saddle check) of the converged state.
+    pub lowest_eigenvalue: Option<f64>,
+    /// Strain energy / (8πB) of the final state.
+    pub strain_over_8pi_b: Option<f64>,
+    /// Newton iterations (saddle escapes included).
+    pub iterations: usize,
+    /// Wall time.
+    pub seconds: f64,
+}
+
+/// Flat coordinates (3 per vertex) as positions.
+fn vectors(x: &[f64]) -> Vec<nalgebra::Vector3<f64>> {
+    x.chunks(3)
+        .map(|c| nalgebra::Vector3::new(c[0], c[1], c[2]))
+        .collect()
+}
+
+/// Our final stage on the mesh of `shared` from the positions `x` (flat, 3 per vertex): the
+/// problem of the protocol at the target Y (B = R = 1, ν = 0.4, targets A_solid, A_fluid and V of
+/// `shared`), full space with normal-only fluid steps and the solid's rigid motion held
+/// ([`minimize::StepMode::NormalFluidSolidGauge`]), the protocol's final [`minimize::Settings`]
+/// (10⁻⁹ step, saddle check, SI section 4 step 5) with [`CROSS_START_ITERATIONS`] iterations.
+pub fn run_ours_from(p: &Point, shared: &SharedStart, x: &[f64]) -> OursFromEvolver {
+    let t0 = Instant::now();
+    let mut run = OursFromEvolver {
+        error: None,
+        start_energy_over_8pi_b: None,
+        energy_over_8pi_b: None,
+        step: None,
+        lowest_eigenvalue: None,
+        strain_over_8pi_b: None,
+        iterations: 0,
+        seconds: 0.0,
+    };
+    let result = ours_from(p, shared, x, &mut run);
+    if let Err(e) = result {
+        run.error = Some(e);
+    }
+    run.seconds = t0.elapsed().as_secs_f64();
+    run
+}
+
+fn ours_from(
+    p: &Point,
+    shared: &SharedStart,
+    x: &[f64],
+    run: &mut OursFromEvolver,
+) -> Result<(), String> {
+    let n = shared.mesh.surface.n_vertices();
+    if x.len() != 3 * n {
+        return Err(format!(
+            "start has {} coordinates, the mesh {} vertices",
+            x.len(),
+            n
+        ));
+    }
+    let mut surface = shared.mesh.surface.clone();
+    surface
+        .set_positions(&vectors(x))
+        .map_err(|e| format!("start positions: {e}"))?;
+    let protocol = minimize::Protocol::new(
+        p.spec(),
+        p.thickness_over_radius,
+        elastic::DEFAULT_POISSON,
+        p.reduced_volume,
+    );
+    let params = elastic::Parameters {
+        young_modulus: 1.0 / (p.thickness_over_radius * p.thickness_over_radius),
+        poisson_ratio: elastic::DEFAULT_POISSON,
+        ..elastic::Parameters::default()
+    };
+    let mut problem = minimize::VesicleProblem::with_step_mode(
+        &surface,
+        &shared.mesh.reference_positions,
+        &params,
+        p.reduced_volume,
+        minimize::StepMode::NormalFluidSolidGauge,
+    )
+    .map_err(|e| e.to_string())?;
+    problem
+        .set_fluid_area(shared.fluid_area, p.reduced_volume)
+        .map_err(|e| e.to_string())?;
+    // The same targets as Evolver's and our protocol's (constraints: solid area, fluid area,
+    // volume, then the gauge).
+    let targets = [shared.solid_area, shared.fluid_area, shared.volume];
+    for (c, t) in problem.problem.constraints().iter().zip(targets) {
+        let close = ((c.target - t) / t).abs() < 1e-12;
+        if !close {
+            return Err(format!(
+                "constraint `{}` has target {:e}, the shared start {t:e}",
+                c.name, c.target
+            ));
+        }
+    }
+    run.start_energy_over_8pi_b = problem
+        .report(x)
+        .ok()
+        .and_then(|r| finite(r.energy_over_8pi_b));
+    let settings = minimize::Settings {
+        max_iterations: CROSS_START_ITERATIONS,
+        ..protocol.settings.clone()
+    };
+    let mut solver =
+        minimize::Minimizer::new(&problem.problem, settings).map_err(|e| e.to_string())?;
+    let mut last_print = Instant::now();
+    let result = solver.minimize_with(&problem.problem, x, &mut |r| {
+        run.iterations = run.iterations.max(r.iteration);
+        if last_print.elapsed() > Duration::from_secs(10) {
+            last_print = Instant::now();
+            eprintln!(
+                "    ours from Evolver: iteration {}, E/8πB = {:.10}, step {:.1e}",
+                r.iteration,
+                r.energy / (8.0 * PI),
+                r.newton_step
+            );
+        }
+    });
+    match result {
+        Ok(out) => {
+            let report = problem.report(&out.state.x).map_err(|e| e.to_string())?;
+            run.iterations = out.iterations;
+            run.energy_over_8pi_b = finite(report.energy_over_8pi_b);
+            run.step = finite(out.state.step);
+            run.lowest_eigenvalue = out.lowest_eigenvalue.and_then(finite);
+            run.strain_over_8pi_b = finite(report.strain_over_8pi_b);
+            Ok(())
+        }
+        Err(e) => {
+            if let Some(last) = e.last_state() {
+                run.energy_over_8pi_b = finite(last.energy / (8.0 * PI));
+                run.step = finite(last.step);
+                run.strain_over_8pi_b = problem
+                    .report(&last.x)
+                    .ok()
+                    .and_then(|r| finite(r.strain_over_8pi_b));
+            }
+            Err(e.to_string())
+        }
+    }
+}
+
+/// Surface Evolver's final stage ([`cross_start_script`]) from the positions `x` (flat, 3 per
+/// vertex) on the mesh of `shared` at the target Y; files in `dir`. The final positions are
+/// re-scored with our functional ([`EvolverRun::energy_check`]).
+pub fn run_evolver_from(
+    p: &Point,
+    shared: &SharedStart,
+    x: &[f64],
+    exe: &Path,
+    protocol: &EvolverProtocol,
+    dir: &Path,
+) -> Result<EvolverRun, XtaskError> {
+    if x.len() != 3 * shared.mesh.surface.n_vertices() {
+        return Ok(EvolverRun::failed(EvolverStatus::Failed(format!(
+            "start has {} coordinates, the mesh {} vertices",
+            x.len(),
+            shared.mesh.surface.n_vertices()
+        ))));
+    }
+    let young = 1.0 / (p.thickness_over_radius * p.thickness_over_radius);
+    prepare_dir(dir)?;
+    let fe = shared.datafile_at(&vectors(x), young, elastic::DEFAULT_POISSON)?;
+    let mut run = run_evolver(
+        exe,
+        dir,
+        &fe,
+        &cross_start_script(protocol, young),
+        [shared.solid_area, shared.fluid_area, shared.volume],
+        protocol.step_tolerance,
+        protocol.timeout,
+    )?;
+    if let Some((check, strain)) = energy_check(shared, &run, young) {
+        run.energy_check = Some(check);
+        run.strain_over_8pi_b = Some(strain);
+    }
+    Ok(run)
+}
+
+/// How Evolver's cross-start run ended, in the table's words.
+fn cross_status(e: &EvolverRun) -> String {
+    match (&e.status, e.moves) {
+        (EvolverStatus::Converged, _) => "10⁻⁹ step".into(),
+        (EvolverStatus::Budget, Some((k, _))) if k < e.newton_final => {
+            format!("no descent at iteration {}", k + 1)
+        }
+        (status, _) => status.text(),
+    }
+}
+
+/// One row of the cross-start table: the comparison run of a point and both cross-starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossRow {
+    /// The comparison run (positions dropped).
+    pub row: Row,
+    /// Step 1, Evolver from our minimum (`None` when ours did not converge).
+    pub evolver_from_ours: Option<EvolverRun>,
+    /// Step 2, ours from Evolver's final state (`None` when Evolver printed no final positions).
+    pub ours_from_evolver: Option<OursFromEvolver>,
+}
+
+/// (a − b) / |b| when both exist.
+fn rel(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) if b != 0.0 => finite((a - b) / b.abs()),
+        _ => None,
+    }
+}
+
+impl CrossRow {
+    /// (Evolver's `total_energy` at our minimum − our energy) / ours: the same functional.
+    pub fn evolver_start_diff(&self) -> Option<f64> {
+        let e = self.evolver_from_ours.as_ref()?;
+        rel(e.start_energy_over_8pi_b, self.row.ours.energy_over_8pi_b)
+    }
+
+    /// (Evolver's final energy from our minimum − ours) / ours.
+    pub fn evolver_final_diff(&self) -> Option<f64> {
+        let e = self.evolver_from_ours.as_ref()?;
+        rel(e.energy_over_8pi_b, self.row.ours.energy_over_8pi_b)
+    }
+
+    /// Evolver met its 10⁻⁹ step from our minimum and stayed within [`SAME_MINIMUM`] of it.
+    pub fn evolver_stays(&self) -> bool {
+        self.evolver_from_ours
+            .as_ref()
+            .is_some_and(|e| e.status == EvolverStatus::Converged)
+            && self
+                .evolver_final_diff()
+                .is_some_and(|d| d.abs() <= SAME_MINIMUM)
+    }
+
+    /// (our final energy from Evolver's state − our minimum) / our minimum.
+    pub fn ours_final_diff(&self) -> Option<f64> {
+        let o = self.ours_from_evolver.as_ref()?;
+        rel(o.energy_over_8pi_b, self.row.ours.energy_over_8pi_b)
+    }
+
+    /// Ours converged from Evolver's state to within [`SAME_MINIMUM`] of our minimum.
+    pub fn ours_reaches(&self) -> bool {
+        self.ours_from_evolver
+            .as_ref()
+            .is_some_and(|o| o.error.is_none())
+            && self
+                .ours_final_diff()
+                .is_some_and(|d| d.abs() <= SAME_MINIMUM)
+    }
+
+    /// Where Evolver's run from our minimum ended, relative to it: `yes` ([`Self::evolver_stays`]),
+    /// `stays, no descent` (within [`SAME_MINIMUM`], stopped because `hessian_seek` found no lower
+    /// energy), `lower` / `higher` (by more than [`SAME_MINIMUM`]), `no` (no final energy).
+    pub fn evolver_verdict(&self) -> &'static str {
+        let stuck = self
+            .evolver_from_ours
+            .as_ref()
+            .is_some_and(|e| cross_status(e).starts_with("no descent"));
+        verdict(self.evolver_final_diff(), self.evolver_stays(), stuck)
+    }
+
+    /// Where our run from Evolver's state ended, relative to our minimum: `yes`
+    /// ([`Self::ours_reaches`]), `lower` / `higher` (converged, by more than [`SAME_MINIMUM`]), `no`
+    /// (not converged).
+    pub fn ours_verdict(&self) -> &'static str {
+        let converged = self
+            .ours_from_evolver
+            .as_ref()
+            .is_some_and(|o| o.error.is_none());
+        if !converged {
+            return "no";
+        }
+        verdict(self.ours_final_diff(), self.ours_reaches(), false)
+    }
+}
+
+fn verdict(diff: Option<f64>, same: bool, stuck: bool) -> &'static str {
+    match diff {
+        _ if same => "yes",
+        Some(d) if d.abs() <= SAME_MINIMUM && stuck => "stays, no descent",
+        Some(d) if d < -SAME_MINIMUM => "lower",
+        Some(d) if d > SAME_MINIMUM => "higher",
+        _ => "no",
+    }
+}
+
+/// Runs both cross-starts of `row` (the comparison of `p` on `shared`), Evolver's files in
+/// `work/<point>/from_ours/`.
+pub fn cross_point(
+    p: &Point,
+    shared: &SharedStart,
+    mut row: Row,
+    exe: &Path,
+    protocol: &EvolverProtocol,
+    work: &Path,
+) -> Result<CrossRow, XtaskError> {
+    let evolver_from_ours = match (&row.ours.error, &row.ours.positions) {
+        (None, Some(x)) => {
+            eprintln!("  cross-start 1: Surface Evolver's final stage from our minimum");
+            let dir = work.join(p.label()).join("from_ours");
+            let run = run_evolver_from(p, shared, x, exe, protocol, &dir)?;
+            eprintln!(
+                "  Evolver from ours: {}, start E/8πB = {}, final {}, step {}, {} hessian_seek, {:.1} s",
+                run.status.text(),
+                opt(run.start_energy_over_8pi_b, 12),
+                opt(run.energy_over_8pi_b, 12),
+                sci(run.step),
+                run.newton_total,
+                run.seconds
+            );
+            Some(run)
+        }
+        _ => None,
+    };
+    let ours_from_evolver = row.evolver.positions.as_ref().map(|x| {
+        eprintln!("  cross-start 2: our final stage from Surface Evolver's final state");
+        let run = run_ours_from(p, shared, x);
+        eprintln!(
+            "  ours from Evolver: {}, start E/8πB = {}, final {}, step {}, {} iterations, {:.1} s",
+            run.error.as_deref().unwrap_or("converged"),
+            opt(run.start_energy_over_8pi_b, 12),
+            opt(run.energy_over_8pi_b, 12),
+            sci(run.step),
+            run.iterations,
+            run.seconds
+        );
+        run
+    });
+    row.ours.positions = None;
+    row.evolver.positions = None;
+    Ok(CrossRow {
+        row,
+        evolver_from_ours: evolver_from_ours.map(|mut e| {
+            e.positions = None;
+            e
+        }),
+        ours_from_evolver,
+    })
+}
+
+/// The cross-start CSV (full precision; empty cells where a value does not exist).
+pub fn cross_to_csv(rows: &[CrossRow]) -> String {
+    let mut s = String::from(
+        "alpha,phi_s,reduced_volume,thickness_over_radius,target_facets,facets,\
+ours_status,ours_energy_over_8pi_b,ours_step,evolver_status,evolver_energy_over_8pi_b,evolver_step,\
+rel_diff_ours_minus_evolver,\
+from_ours_status,from_ours_start_energy_over_8pi_b,from_ours_start_rel_diff,\
+from_ours_start_constraint_residual,from_ours_energy_over_8pi_b,from_ours_step,from_ours_newton,\
+from_ours_moving_newton,from_ours_last_moving_step,\
+from_ours_seconds,from_ours_warnings,from_ours_energy_check,from_ours_strain_over_8pi_b,\
+from_ours_rel_diff_vs_ours,from_ours_stays,from_ours_verdict,\
+from_evolver_status,from_evolver_start_energy_over_8pi_b,from_evolver_energy_over_8pi_b,\
+from_evolver_step,from_evolver_lowest_eigenvalue,from_evolver_strain_over_8pi_b,\
+from_evolver_iterations,from_evolver_seconds,from_evolver_rel_diff_vs_ours,from_evolver_reaches_ours,\
+from_evolver_verdict\n",
+    );
+    for c in rows {
+        let r = &c.row;
+        let p = &r.point;
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},",
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            p.target_facets,
+            r.facets,
+            quoted(r.ours.error.as_deref().unwrap_or("converged")),
+            cell(r.ours.energy_over_8pi_b),
+            cell(r.ours.step),
+            quoted(&r.evolver.status.text()),
+            cell(r.evolver.energy_over_8pi_b),
+            cell(r.evolver.step),
+            cell(r.rel_diff()),
+        );
+        match &c.evolver_from_ours {
+            Some(e) => {
+                let _ = write!(
+                    s,
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                    quoted(&cross_status(e)),
+                    cell(e.start_energy_over_8pi_b),
+                    cell(c.evolver_start_diff()),
+                    cell(e.start_constraint_residual),
+                    cell(e.energy_over_8pi_b),
+                    cell(e.step),
+                    e.newton_final,
+                    e.moves.map_or_else(String::new, |(k, _)| k.to_string()),
+                    cell(e.moves.and_then(|(_, step)| step)),
+                    e.seconds,
+                    e.warnings,
+                    cell(e.energy_check),
+                    cell(e.strain_over_8pi_b),
+                    cell(c.evolver_final_diff()),
+                    c.evolver_stays(),
+                    quoted(c.evolver_verdict()),
+                );
+            }
+            None => s.push_str("\"not run: ours did not converge\",,,,,,,,,,,,,,false,\"no\","),
+        }
+        match &c.ours_from_evolver {
+            Some(o) => {
+                let _ = writeln!(
+                    s,
+                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    quoted(o.error.as_deref().unwrap_or("converged")),
+                    cell(o.start_energy_over_8pi_b),
+                    cell(o.energy_over_8pi_b),
+                    cell(o.step),
+                    cell(o.lowest_eigenvalue),
+                    cell(o.strain_over_8pi_b),
+                    o.iterations,
+                    o.seconds,
+                    cell(c.ours_final_diff()),
+                    c.ours_reaches(),
+                    quoted(c.ours_verdict()),
+                );
+            }
+            None => s.push_str("\"not run: no Evolver final state\",,,,,,,,,false,\"no\"\n"),
+        }
+    }
+    s
+}
+
+/// The cross-start markdown table with a legend.
+pub fn cross_to_markdown(rows: &[CrossRow], protocol: &EvolverProtocol, set: PointSet) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Cross-starts (points `{}`; t/R, mesh and physics as in the comparison table). **Evolver from ours**: \
+our final positions (same flat reference, targets, Y) as a datafile, then Evolver's final stage only: up to {} \
+`hessian_seek` until the full Newton step < {:e} (no `V`, no `g`), budget {} s. E₀ is Evolver's `total_energy` \
+before the first move; ΔE₀ = (E₀ − ours)/ours checks that both evaluate the same function. **Ours from Evolver**: \
+our final stage (10⁻⁹ step, saddle check, at most {} iterations; full space, normal-only fluid steps, the solid's \
+rigid motion held) from Evolver's final state of the comparison run. ΔE = (final − our minimum)/our minimum; \"same\" is \"yes\" when the \
+run converged (Evolver: met the 10⁻⁹ step) with |ΔE| ≤ {:e}, \"stays, no descent\" when Evolver stayed within it but \
+stopped because `hessian_seek` found no lower energy, \"lower\"/\"higher\" when the converged run ended further away. ΔE(ours−Ev.) is the comparison's (ours − Evolver)/Evolver. Evolver's \"step\" is the full Newton step of its last \
+`hessian_seek` that moved; \"no descent\" means a `hessian_seek` found no lower energy along its direction (no \
+move, `last_hessian_scale` ≤ 0), where the run stops.\n",
+        set.name(),
+        protocol.final_newton,
+        protocol.step_tolerance,
+        protocol.timeout.as_secs(),
+        CROSS_START_ITERATIONS,
+        SAME_MINIMUM,
+    );
+    let _ = writeln!(
+        s,
+        "| α | φs | v̄ | facets | ours E/8πB | Evolver E/8πB | Evolver step | ΔE(ours−Ev.) \
+| Ev. from ours: ΔE₀ | end | final E/8πB | step | moving / all hessian_seek | s | ΔE | same \
+| ours from Ev.: start E/8πB | final E/8πB | step | its | λ_min | s | ΔE | same |"
+    );
+    let _ = writeln!(
+        s,
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
+    let pct = |v: Option<f64>| v.map_or_else(|| "—".into(), |v| format!("{v:+.2e}"));
+    for c in rows {
+        let r = &c.row;
+        let p = &r.point;
+        let ours_e = match (&r.ours.error, r.ours.energy_over_8pi_b) {
+            (None, Some(v)) => format!("{v:.10}"),
+            (Some(err), _) => format!("failed: {err}"),
+            (None, None) => "—".into(),
+        };
+        let ev_e = match (&r.evolver.status, r.evolver.energy_over_8pi_b) {
+            (EvolverStatus::Converged | EvolverStatus::Budget, Some(v)) => format!("{v:.10}"),
+            (status, _) => status.text(),
+        };
+        let _ = write!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            r.facets,
+            ours_e,
+            ev_e,
+            sci(r.evolver.step),
+            pct(r.rel_diff()),
+        );
+        match &c.evolver_from_ours {
+            Some(e) => {
+                let fin = match (&e.status, e.energy_over_8pi_b) {
+                    (EvolverStatus::Converged | EvolverStatus::Budget, Some(v)) => {
+                        format!("{v:.10}")
+                    }
+                    (status, _) => status.text(),
+                };
+                let moving = e.moves.map_or(e.newton_final, |(k, _)| k);
+                let step = e.moves.map_or(e.step, |(_, step)| step);
+                let _ = write!(
+                    s,
+                    " {} | {} | {} | {} | {} / {} | {:.1} | {} | {} |",
+                    pct(c.evolver_start_diff()),
+                    cross_status(e),
+                    fin,
+                    sci(step),
+                    moving,
+                    e.newton_final,
+                    e.seconds,
+                    pct(c.evolver_final_diff()),
+                    c.evolver_verdict(),
+                );
+            }
+            None => s.push_str(" not run: ours did not converge | | | | | | | no |"),
+        }
+        match &c.ours_from_evolver {
+            Some(o) => {
+                let fin = match (&o.error, o.energy_over_8pi_b) {
+                    (None, Some(v)) => format!("{v:.10}"),
+                    (Some(err), Some(v)) => format!("failed at {v:.10}: {err}"),
+                    (Some(err), None) => format!("failed: {err}"),
+                    (None, None) => "—".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    " {} | {} | {} | {} | {} | {:.1} | {} | {} |",
+                    opt(o.start_energy_over_8pi_b, 10),
+                    fin,
+                    sci(o.step),
+                    o.iterations,
+                    o.lowest_eigenvalue
+                        .map_or_else(|| "—".into(), |v| format!("{v:.2e}")),
+                    o.seconds,
+                    pct(c.ours_final_diff()),
+                    c.ours_verdict(),
+                );
+            }
+            None => s.push_str(" not run: no Evolver final state | | | | | | | no |\n"),
+        }
+    }
+    s
+}
+
 /// Runs the points of `set`, writes `out/minimizer_vs_evolver.{md,csv}` (rewritten after every point,
 /// so an interrupted run keeps the rows done) and returns the markdown; `Ok(None)` when Surface
-/// Evolver is not installed (see [`elastic::evolver::evolver_executable`]).
-pub fn minimizer_table(out: &Path, points_set: PointSet) -> Result<Option<String>, XtaskError> {
+/// Evolver is not installed (see [`elastic::evolver::evolver_executable`]). With `cross_start`, each
+/// point is followed by both cross-starts ([`cross_point`]), written to
+/// `out/minimizer_cross_start.{md,csv}` and appended to the returned markdown.
+pub fn minimizer_table(
+    out: &Path,
+    points_set: PointSet,
+    cross_start: bool,
+) -> Result<Option<String>, XtaskError> {
     let Some(exe) = elastic::evolver::evolver_executable() else {
         return Ok(None);
     };
@@ -1033,7 +1709,9 @@ pub fn minimizer_table(out: &Path, points_set: PointSet) -> Result<Option<String
     let work = out.join("minimizer_vs_evolver");
     let pts = points(points_set);
     let mut rows = Vec::new();
+    let mut cross_rows = Vec::new();
     let mut md = String::new();
+    let mut cross_md = String::new();
     for (i, p) in pts.iter().enumerate() {
         eprintln!(
             "[compare-minimizer] point {}/{}: α = {}, φs = {}, v̄ = {}, t/R = {:e}, target {}",
@@ -1045,13 +1723,39 @@ pub fn minimizer_table(out: &Path, points_set: PointSet) -> Result<Option<String
             p.thickness_over_radius,
             p.target_facets
         );
-        rows.push(compare_point(p, &exe, &protocol, &work)?);
+        let shared = SharedStart::new(p)?;
+        let row = compare_on(p, &shared, &exe, &protocol, &work)?;
+        let positions = cross_start.then(|| row.clone());
+        rows.push(Row {
+            ours: OursRun {
+                positions: None,
+                ..row.ours
+            },
+            evolver: EvolverRun {
+                positions: None,
+                ..row.evolver
+            },
+            ..row
+        });
         md = to_markdown(&rows, &protocol, points_set);
         write_atomic(&out.join("minimizer_vs_evolver.md"), md.as_bytes())?;
         write_atomic(
             &out.join("minimizer_vs_evolver.csv"),
             to_csv(&rows).as_bytes(),
         )?;
+        if let Some(row) = positions {
+            cross_rows.push(cross_point(p, &shared, row, &exe, &protocol, &work)?);
+            cross_md = cross_to_markdown(&cross_rows, &protocol, points_set);
+            write_atomic(&out.join("minimizer_cross_start.md"), cross_md.as_bytes())?;
+            write_atomic(
+                &out.join("minimizer_cross_start.csv"),
+                cross_to_csv(&cross_rows).as_bytes(),
+            )?;
+        }
+    }
+    if cross_start {
+        md.push('\n');
+        md.push_str(&cross_md);
     }
     Ok(Some(md))
 }
@@ -1063,14 +1767,17 @@ pub struct Options {
     pub out: PathBuf,
     /// Point set (default `quick`).
     pub points: PointSet,
+    /// Run both cross-starts after each point (`--cross-start`; default off).
+    pub cross_start: bool,
 }
 
 impl Options {
-    /// Parses `[--out DIR] [--points quick|paper|smoke]`.
+    /// Parses `[--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`.
     pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
         let mut o = Self {
             out: PathBuf::from("figures"),
             points: PointSet::Quick,
+            cross_start: false,
         };
         let mut it = args.iter();
         while let Some(a) = it.next() {
@@ -1081,9 +1788,11 @@ impl Options {
             match a.as_str() {
                 "--out" => o.out = PathBuf::from(value("--out")?),
                 "--points" => o.points = PointSet::parse(value("--points")?)?,
+                "--cross-start" => o.cross_start = true,
                 other => {
                     return Err(XtaskError::Usage(format!(
-                        "unknown option `{other}` for `compare-minimizer`: expected `--out DIR` or `--points quick|paper|smoke`"
+                        "unknown option `{other}` for `compare-minimizer`: expected `--out DIR`, \
+`--points quick|paper|smoke|converged` or `--cross-start`"
                     )))
                 }
             }
@@ -1096,12 +1805,17 @@ impl Options {
 pub fn compare_minimizer(args: &[String]) -> Result<(), XtaskError> {
     let o = Options::parse(args)?;
     let start = Instant::now();
-    match minimizer_table(&o.out, o.points)? {
+    match minimizer_table(&o.out, o.points, o.cross_start)? {
         Some(md) => {
             println!("{md}");
             eprintln!(
-                "wrote {}/minimizer_vs_evolver.{{md,csv}} in {:.1} s",
+                "wrote {}/minimizer_vs_evolver.{{md,csv}}{} in {:.1} s",
                 o.out.display(),
+                if o.cross_start {
+                    " and minimizer_cross_start.{md,csv}"
+                } else {
+                    ""
+                },
                 start.elapsed().as_secs_f64()
             );
             Ok(())
@@ -1177,6 +1891,192 @@ CONSTRAINTS 1.0 11.0000000011 4.0\nCLOCK 2.5\nWARNING 1825: Hessian not positive
         assert_eq!((o.points, o.out), (PointSet::Paper, PathBuf::from("x")));
     }
 
+    /// `--cross-start` is off by default, on with the flag, and `converged` is the four points where
+    /// Evolver met the 10⁻⁹ step (t/R = 10⁻⁴, target 2500).
+    #[test]
+    fn cross_start_option_and_converged_points() {
+        let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert!(!Options::parse(&[]).unwrap().cross_start);
+        let o = Options::parse(&args(&["--points", "converged", "--cross-start"])).unwrap();
+        assert_eq!((o.points, o.cross_start), (PointSet::Converged, true));
+        let e = Options::parse(&args(&["--cross"])).unwrap_err().to_string();
+        assert!(
+            e.contains("`--cross`") && e.contains("--cross-start"),
+            "{e}"
+        );
+        let e = Options::parse(&args(&["--points", "x"]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("converged"), "{e}");
+        let pts = points(PointSet::Converged);
+        let key: Vec<(f64, f64, f64)> = pts
+            .iter()
+            .map(|p| (p.alpha, p.phi_s, p.reduced_volume))
+            .collect();
+        assert_eq!(
+            key,
+            [
+                (1.4, 0.02, 0.985),
+                (2.1, 0.02, 0.985),
+                (2.1, 0.08, 0.985),
+                (2.1, 0.02, 0.995)
+            ]
+        );
+        assert!(pts.iter().all(|p| p.thickness_over_radius == 1e-4
+            && p.target_facets == 2500
+            && !p.timing_row
+            && p.outline_edge.is_none()));
+        // Every one of them is a point of the paper set.
+        assert!(pts.iter().all(|p| points(PointSet::Paper).contains(p)));
+    }
+
+    /// The cross-start script runs only the final stage at the target Y: no ramp, no `V`, no `g`,
+    /// the energy printed before the first move.
+    #[test]
+    fn cross_start_script_is_the_final_stage_only() {
+        let p = EvolverProtocol::default();
+        let s = cross_start_script(&p, 1e8);
+        let body: Vec<&str> = s
+            .lines()
+            .skip_while(|l| !l.starts_with("lastic.modulus :="))
+            .collect();
+        assert!(body[0].contains("1.00000000000000000e8"), "{}", body[0]);
+        assert!(body[1].starts_with("printf \"START "), "{}", body[1]);
+        let text = body.join("\n");
+        assert!(
+            text.contains("while nk < 120 && full_step >= 1e-9"),
+            "{text}"
+        );
+        assert!(text.contains("m 0\ng 1\n"), "{text}");
+        assert!(
+            !text.contains("fluid_average;") && !text.contains("g 20"),
+            "{text}"
+        );
+        assert_eq!(s.matches("lastic.modulus :=").count(), 1);
+        assert!(s.trim_end().ends_with("quit"));
+        // The comparison script keeps its ramp: nine stages to 10⁸, each with V and g.
+        let full = evolver_script(&p, 1e8);
+        assert_eq!(full.matches("fluid_average; g 20;").count(), 9);
+        assert!(!full.contains("START"));
+    }
+
+    #[test]
+    fn start_line_is_parsed() {
+        let text = "START 2.6e1 1.0 11.0 4.000000004\nNEWTON 1e8 1 2.5e1 1e-10 1.0\n\
+FINAL 2.5e1 5e-10 1.0 1 1 0\n";
+        let r = parse_output(text, TARGETS, 1e-9);
+        assert!((r.start_energy_over_8pi_b.unwrap() - 26.0 / (8.0 * PI)).abs() < 1e-15);
+        assert!((r.start_constraint_residual.unwrap() - 1e-9).abs() < 1e-15);
+        assert_eq!(r.status, EvolverStatus::Converged);
+        let r = parse_output(
+            "MOVES 3 9.4e-8\nFINAL 2.5e1 1e300 -1e-14 4 4 0\n",
+            TARGETS,
+            1e-9,
+        );
+        assert_eq!((r.moves, r.step), (Some((3, Some(9.4e-8))), None));
+        assert_eq!(cross_status(&r), "no descent at iteration 4");
+        // The comparison script prints no START line.
+        let r = parse_output("FINAL 2.5e1 5e-10 1.0 1 1 0\n", TARGETS, 1e-9);
+        assert_eq!(r.start_energy_over_8pi_b, None);
+    }
+
+    /// A cross-start row whose two runs failed (or were not run) has no NaN, the header's number of
+    /// cells, and "same" is `no`.
+    #[test]
+    fn cross_table_of_failed_runs_has_no_nan() {
+        let ours = OursRun {
+            error: None,
+            energy_over_8pi_b: Some(1.03),
+            step: Some(1e-12),
+            constraint_residual: Some(1e-13),
+            lowest_eigenvalue: Some(1e-3),
+            solid_gaussian_curvature: Some(0.1),
+            strain_over_8pi_b: Some(1e-4),
+            iterations: 300,
+            seconds: 30.0,
+            positions: None,
+        };
+        let mut from_ours = EvolverRun::failed(EvolverStatus::Timeout(300.0));
+        from_ours.start_energy_over_8pi_b = Some(1.03 * (1.0 + 1e-13));
+        let rows = [
+            CrossRow {
+                row: Row {
+                    point: points(PointSet::Converged)[0],
+                    facets: 8016,
+                    vertices: 4010,
+                    ours: ours.clone(),
+                    evolver: EvolverRun::failed(EvolverStatus::BlewUp("x".into())),
+                },
+                evolver_from_ours: Some(from_ours),
+                ours_from_evolver: Some(OursFromEvolver {
+                    error: Some("no convergence in 200 iterations".into()),
+                    start_energy_over_8pi_b: Some(1.05),
+                    energy_over_8pi_b: Some(1.031),
+                    step: Some(1e-4),
+                    lowest_eigenvalue: None,
+                    strain_over_8pi_b: None,
+                    iterations: 200,
+                    seconds: 60.0,
+                }),
+            },
+            CrossRow {
+                row: Row {
+                    point: points(PointSet::Converged)[1],
+                    facets: 10524,
+                    vertices: 5264,
+                    ours: OursRun {
+                        error: Some("failed".into()),
+                        energy_over_8pi_b: None,
+                        ..ours
+                    },
+                    evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
+                },
+                evolver_from_ours: None,
+                ours_from_evolver: None,
+            },
+        ];
+        assert!((rows[0].evolver_start_diff().unwrap() - 1e-13).abs() < 1e-14);
+        assert!(!rows[0].evolver_stays() && !rows[0].ours_reaches());
+        assert_eq!(
+            (rows[0].evolver_verdict(), rows[0].ours_verdict()),
+            ("no", "no")
+        );
+        assert_eq!(verdict(Some(-2e-4), false, false), "lower");
+        assert_eq!(verdict(Some(-7e-10), false, true), "stays, no descent");
+        assert_eq!(verdict(Some(-7e-10), false, false), "no");
+        assert_eq!(verdict(Some(3e-6), false, true), "higher");
+        assert_eq!(verdict(Some(1e-9), true, false), "yes");
+        assert!((rows[0].ours_final_diff().unwrap() - 0.001 / 1.03).abs() < 1e-12);
+        let csv = cross_to_csv(&rows);
+        assert!(!csv.to_lowercase().contains("nan"), "{csv}");
+        let count = |l: &str| {
+            let mut quoted = false;
+            1 + l
+                .chars()
+                .filter(|c| {
+                    if *c == '"' {
+                        quoted = !quoted;
+                    }
+                    *c == ',' && !quoted
+                })
+                .count()
+        };
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 3);
+        for l in &lines[1..] {
+            assert_eq!(count(l), count(lines[0]), "{l}");
+        }
+        let md = cross_to_markdown(&rows, &EvolverProtocol::default(), PointSet::Converged);
+        assert!(!md.to_lowercase().contains("nan"), "{md}");
+        let table: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
+        assert_eq!(table.len(), 4);
+        let cols = table[0].matches('|').count();
+        assert!(table.iter().all(|l| l.matches('|').count() == cols), "{md}");
+        assert!(
+            md.contains("failed at 1.0310000000") && md.contains("not run: ours did not converge")
+        );
+    }
+
     #[test]
     fn csv_has_no_nan_for_a_failed_run() {
         let rows = [Row {
@@ -1193,6 +2093,7 @@ CONSTRAINTS 1.0 11.0000000011 4.0\nCLOCK 2.5\nWARNING 1825: Hessian not positive
                 strain_over_8pi_b: None,
                 iterations: 40,
                 seconds: 1.0,
+                positions: None,
             },
             evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
         }];
