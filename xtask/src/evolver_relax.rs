@@ -74,9 +74,10 @@ pub enum PointSet {
     /// facets) with a short Evolver budget (30 final Newton iterations, 60 s), for the command-line
     /// test.
     Smoke,
-    /// The four points of `Paper` where Surface Evolver met the 10⁻⁹ step in the measured comparison
-    /// (t/R = 10⁻⁴, target 2500): (α, φs, v̄) = (1.4, 0.02, 0.985), (2.1, 0.02, 0.985),
-    /// (2.1, 0.08, 0.985), (2.1, 0.02, 0.995); no timing row. The set of `--cross-start`.
+    /// The four points of `Paper` where Surface Evolver came to the 10⁻⁹ step in the measured
+    /// comparison (t/R = 10⁻⁴, target 2500): (α, φs, v̄) = (1.4, 0.02, 0.985), (2.1, 0.02, 0.985),
+    /// (2.1, 0.08, 0.985), (2.1, 0.02, 0.995) (final steps 2.1·10⁻¹⁰, 6.3·10⁻¹⁰, 3.0·10⁻⁹,
+    /// 4.9·10⁻¹⁰); no timing row. The set of `--cross-start`.
     Converged,
 }
 
