@@ -170,7 +170,8 @@ fn bad_sweep_keys_fail_with_exit_2_and_name_the_key() {
 }
 
 /// A sweep killed with SIGKILL after its first point and restarted ends with every point exactly once (no torn or
-/// duplicated line), through the CLI as a user would do it.
+/// duplicated line) and with the same values as an uninterrupted run, through the CLI as a user would do it (the
+/// mechanism behind a killed and restarted `reproduce-figures --full`, whose figure CSVs are built from this file).
 #[test]
 fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
     let dir = workdir("kill");
@@ -226,5 +227,45 @@ fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
     assert_eq!(k.len() + failed, 6, "{k:?}");
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.ends_with('\n'));
+    // The interrupted-and-resumed results equal an uninterrupted run's (every point starts from its own two-cap
+    // embedding, so a restart cannot change a value): all columns but the timings, to 1e-12 relative.
+    let fresh_dir = workdir("kill-fresh");
+    let fresh_file = fresh_dir.join("kill.toml");
+    std::fs::copy(&file, &fresh_file).unwrap();
+    let out = scene(&fresh_dir, &fresh_file).output().unwrap();
+    assert!(out.status.success());
+    let rows = |path: &Path| -> (Vec<String>, BTreeMap<String, Vec<String>>) {
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let body = lines
+            .map(|l| {
+                let cells: Vec<String> = l.split(',').map(String::from).collect();
+                (cells[..4].join(","), cells)
+            })
+            .collect();
+        (header, body)
+    };
+    let (header, resumed) = rows(&csv);
+    let (header_fresh, fresh) = rows(&fresh_dir.join("kill.csv"));
+    assert_eq!(header, header_fresh);
+    assert_eq!(
+        resumed.keys().collect::<Vec<_>>(),
+        fresh.keys().collect::<Vec<_>>()
+    );
+    for (key, a) in &resumed {
+        let b = &fresh[key];
+        for (col, (x, y)) in header.iter().zip(a.iter().zip(b)) {
+            if col.contains("seconds") {
+                continue;
+            }
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1e-300),
+                "{key} {col}: resumed {x} vs uninterrupted {y}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(fresh_dir);
     let _ = std::fs::remove_dir_all(dir);
 }
