@@ -1,10 +1,11 @@
 //! Project tasks. Run as `cargo xtask <command>`:
 //!
 //! - `scene FILE.toml [--json]`: run a scene (see the README for the schema).
-//! - `reproduce-figures [--out DIR] [--only fig1c,...]`: the paper's figures, their data and REPORT.md.
+//! - `reproduce-figures [--out DIR] [--only fig1c,...] [--full]`: the paper's figures, their data and REPORT.md.
 //! - `work-precision [--out DIR]`: error against run time of the tension solvers (markdown, CSV, plot).
 //! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
-//! - `compare-minimizer [--out DIR] [--points quick|paper|smoke]`: our minimiser and Surface Evolver's relaxation side by side.
+//! - `compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`: our minimiser and Surface
+//!   Evolver's relaxation side by side (`--cross-start`: each restarted from the other's final state).
 
 use std::path::PathBuf;
 
@@ -12,10 +13,10 @@ use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
 
 const USAGE: &str = "usage:
   cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
-  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...]
+  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...] [--full]
   cargo xtask work-precision [--out DIR]
   cargo xtask compare-evolver [--out DIR]
-  cargo xtask compare-minimizer [--out DIR] [--points quick|paper|smoke]";
+  cargo xtask compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]";
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
