@@ -3,24 +3,11 @@
 //! facets; issue 6, "an xtask command runs both and records the table in a report"), and each from
 //! the other's final state.
 
-use std::{path::PathBuf, process::Command};
-
-/// `$EVOLVER` or `evolver-nox-d` on `PATH` (as `elastic::evolver::evolver_executable`).
-fn evolver() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("EVOLVER") {
-        let p = PathBuf::from(p);
-        return p.is_file().then_some(p);
-    }
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join("evolver-nox-d"))
-            .find(|p| p.is_file())
-    })
-}
+use std::process::Command;
 
 #[test]
 fn smoke_point_has_both_programs_energies() {
-    if evolver().is_none() {
+    if elastic::evolver::evolver_executable().is_none() {
         eprintln!(
             "skipped: Surface Evolver (`evolver-nox-d` on PATH or $EVOLVER) is not installed"
         );
@@ -92,7 +79,7 @@ fn smoke_point_has_both_programs_energies() {
 /// from Evolver's energy and converges to the 10⁻⁹ step (issue 6, item 2).
 #[test]
 fn smoke_point_cross_starts() {
-    if evolver().is_none() {
+    if elastic::evolver::evolver_executable().is_none() {
         eprintln!(
             "skipped: Surface Evolver (`evolver-nox-d` on PATH or $EVOLVER) is not installed"
         );
