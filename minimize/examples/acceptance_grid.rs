@@ -1,12 +1,19 @@
 //! Issue 6's acceptance grid: α ∈ {1.0, 1.4, 2.1, 3.5} × φs ∈ {0.02, 0.08} ×
 //! v̄ ∈ {0.985, 0.995} at t/R = 10⁻⁴ and about 10⁴ facets, one point after another,
-//! one Markdown table row per point (and the peak resident memory of the process).
+//! one Markdown table row per point (and the peak resident memory of each point).
 //!
 //! `cargo run --release -p minimize --example acceptance_grid -- [target_facets] [t_over_r] [points]`
 //!
 //! `points` is an optional comma-separated subset of `alpha:phi_s:v` triples.
 
 use minimize::{relax_composite, Protocol};
+
+/// Resets the peak resident set size (Linux: writing 5 to `/proc/self/clear_refs`
+/// sets `VmHWM` to the current RSS), so that the next [`peak_mib`] is one point's.
+fn reset_peak() {
+    // Best effort: on other systems the column is the process's peak so far.
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
 
 /// Peak resident set size of this process in MiB (Linux `VmHWM`), if known.
 fn peak_mib() -> Option<f64> {
@@ -41,6 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue (reduced / full space) | solid K | iterations | seconds | peak MiB |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (alpha, phi, v) in points {
+        reset_peak();
         let protocol = Protocol::new(
             mesh::CompositeSpec::new(alpha, phi, target),
             t_over_r,

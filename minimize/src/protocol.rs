@@ -266,7 +266,11 @@ pub struct Relaxation {
     pub iterations: usize,
     /// Wall time over all stages (mesh included).
     pub seconds: f64,
-    solver: Minimizer,
+    /// The run's workspace (factorisation, scatter maps) while it is kept; dropped
+    /// before the full-space check so the two factorisations never coexist (peak
+    /// memory), and rebuilt by [`Relaxation::stiffen`] if needed (every run starts
+    /// afresh, so a rebuilt workspace gives the same result).
+    solver: Option<Minimizer>,
 }
 
 /// Continuation state shared by the stages.
@@ -513,7 +517,8 @@ pub fn relax_composite(
                 best.report = problem.report(&outcome.state.x)?;
                 best.problem = problem;
                 best.outcome = outcome;
-                best.solver = solver;
+                drop(solver);
+                best.solver = None;
             }
         }
     }
@@ -588,6 +593,8 @@ fn relax_on(
     let outcome = c.finish(observer)?;
     let (stages, iterations) = (c.stages, c.iterations);
     let report = problem.report(&outcome.state.x)?;
+    // Free the mirror-reduced factorisation before the full-space one is built.
+    drop(solver);
     let full_space_lowest_eigenvalue = full_space_check(&problem, &protocol.settings, &outcome)?;
     Ok(Relaxation {
         mesh,
@@ -599,7 +606,7 @@ fn relax_on(
         stages,
         iterations,
         seconds: start.elapsed().as_secs_f64(),
-        solver,
+        solver: None,
     })
 }
 
@@ -624,10 +631,15 @@ impl Relaxation {
                 expected: "at most the current t/R (stiffness continuation goes up)",
             });
         }
+        let solver = match self.solver.take() {
+            Some(solver) => solver,
+            None => Minimizer::new(&self.problem.problem, protocol.stage_settings.clone())?,
+        };
+        let solver = self.solver.insert(solver);
         let mut c = Continuation {
             protocol,
             problem: &mut self.problem,
-            solver: &mut self.solver,
+            solver,
             x: self.outcome.state.x.clone(),
             stages: Vec::new(),
             iterations: 0,
@@ -643,6 +655,7 @@ impl Relaxation {
         self.seconds += start.elapsed().as_secs_f64();
         let outcome = result?;
         self.report = self.problem.report(&outcome.state.x)?;
+        self.solver = None;
         self.full_space_lowest_eigenvalue =
             full_space_check(&self.problem, &protocol.settings, &outcome)?;
         self.outcome = outcome;
