@@ -163,5 +163,28 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         assert!(section.contains(statement), "{statement}: {section}");
     }
     assert!(report.contains("## Figure 3: trends checked"));
+    // Issue 7: the sweep's time, summed from the file's per-point solver times (both resolutions), with a row per α.
+    let sweep = std::fs::read_to_string(&fixture).unwrap();
+    let mut lines = sweep.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (fine, coarse) = (col("seconds"), col("coarse_seconds"));
+    let total: f64 = lines
+        .map(|l| {
+            let c: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            c[fine] + c[coarse]
+        })
+        .sum();
+    let timing = report
+        .split("## Figure 3 sweep")
+        .nth(1)
+        .expect("the sweep section");
+    assert!(
+        timing.contains(&format!("Summed solver time: {total:.0} s")),
+        "{total}: {timing}"
+    );
+    for alpha in ["| 1 | 6 |", "| 1.4 | 6 |", "| 2.1 | 6 |"] {
+        assert!(timing.contains(alpha), "{alpha}: {timing}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

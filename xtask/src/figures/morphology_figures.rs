@@ -494,6 +494,7 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
         per_point("seconds"),
         per_point("coarse_seconds"),
     );
+    body.push_str(&solver_time_table(&rows));
     if !failed.is_empty() {
         body.push_str("\nFailed points (not in the figures; a rerun retries them):\n\n| α | φs | v̄ | error |\n|---|---|---|---|\n");
         for (p, m) in &failed {
@@ -514,6 +515,65 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
         rows,
         missing,
     })
+}
+
+/// Surface Evolver 2.70's time per point on this problem (issue 6, measured on this kind of machine at Y = 10⁸ and
+/// about 2.5·10³ facets, 16 grid points): 30-45 s, without reaching the 10⁻⁹ step in 120 Newton iterations; its
+/// 10⁴-facet runs blew up during the volume ramp.
+const EVOLVER_SECONDS_PER_POINT: (f64, f64) = (30.0, 45.0);
+
+/// The solver time of the finished points per α (both resolutions), their sum, and the estimate of an uninterrupted
+/// sweep's wall time on this machine's cores; Surface Evolver's time per point alongside.
+fn solver_time_table(rows: &[Row]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut alphas: Vec<f64> = rows.iter().map(|r| r.point.alpha).collect();
+    alphas.sort_by(f64::total_cmp);
+    alphas.dedup();
+    let mut out = String::from(
+        "\nSolver time of the points in the file (wall time of each relaxation, summed over both resolutions):\n\n\
+         | α | points | mean facets (fine / coarse) | fine s: mean / max | coarse s: mean / max | iterations (fine, mean) |\n\
+         |---|---|---|---|---|---|\n",
+    );
+    let stats = |rs: &[&Row], col: &str| {
+        let v: Vec<f64> = rs.iter().map(|r| r.get(col)).collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (mean, v.iter().copied().fold(0.0, f64::max))
+    };
+    for a in &alphas {
+        let rs: Vec<&Row> = rows.iter().filter(|r| r.point.alpha == *a).collect();
+        let (fine, fine_max) = stats(&rs, "seconds");
+        let (coarse, coarse_max) = stats(&rs, "coarse_seconds");
+        let _ = writeln!(
+            out,
+            "| {a} | {} | {:.0} / {:.0} | {fine:.1} / {fine_max:.1} | {coarse:.1} / {coarse_max:.1} | {:.0} |",
+            rs.len(),
+            stats(&rs, "mesh_facets").0,
+            stats(&rs, "coarse_mesh_facets").0,
+            stats(&rs, "iterations").0,
+        );
+    }
+    let total: f64 = rows
+        .iter()
+        .map(|r| r.get("seconds") + r.get("coarse_seconds"))
+        .sum();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let fine_mean = rows.iter().map(|r| r.get("seconds")).sum::<f64>() / rows.len() as f64;
+    let _ = writeln!(
+        out,
+        "\nSummed solver time: {total:.0} s ({:.2} h) for {} points, i.e. about {:.0} s ({:.2} h) of wall time for an \
+         uninterrupted sweep on {cores} cores (points run in parallel, one per core). Per point, the fine mesh alone \
+         takes {fine_mean:.1} s on average (to a 10⁻⁹ step, saddle-checked); Surface Evolver 2.70 took {}-{} s per \
+         point at about 2.5·10³ facets without reaching the 10⁻⁹ step (issue 6), and blew up at 10⁴ facets.",
+        total / 3600.0,
+        rows.len(),
+        total / cores as f64,
+        total / cores as f64 / 3600.0,
+        EVOLVER_SECONDS_PER_POINT.0,
+        EVOLVER_SECONDS_PER_POINT.1,
+    );
+    out
 }
 
 fn resolution_note(d: &SweepData) -> String {
