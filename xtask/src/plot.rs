@@ -151,13 +151,46 @@ const PANEL_W: u32 = 640;
 const PANEL_H: u32 = 480;
 const NOTE_H: u32 = 36;
 
+/// Average advance of a character of the 16 px note font (DejaVu Sans), used to wrap notes.
+const NOTE_CHAR_W: u32 = 8;
+/// Height of one wrapped note line.
+const NOTE_LINE_H: u32 = 20;
+
+/// Splits `text` at spaces into lines of at most `width` characters (a longer word gets a line of its own).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 impl Figure {
+    fn note_lines(&self) -> Vec<String> {
+        let n = self.panels.len().max(1) as u32;
+        wrap(&self.note, ((PANEL_W * n - 24) / NOTE_CHAR_W) as usize)
+    }
+
+    fn note_height(&self) -> u32 {
+        match self.note_lines().len() {
+            0 => 0,
+            k => NOTE_H + (k as u32 - 1) * NOTE_LINE_H,
+        }
+    }
+
     fn size(&self) -> (u32, u32) {
         let n = self.panels.len().max(1) as u32;
-        (
-            PANEL_W * n,
-            PANEL_H + if self.note.is_empty() { 0 } else { NOTE_H },
-        )
+        (PANEL_W * n, PANEL_H + self.note_height())
     }
 
     /// Writes `stem.svg` and `stem.png`.
@@ -199,12 +232,11 @@ impl Figure {
             chart.draw(area)?;
         }
         if let Some(n) = note {
-            n.draw_text(
-                &self.note,
-                &("sans-serif", 16).into_font().color(&RGBColor(90, 90, 90)),
-                (12, 8),
-            )
-            .map_err(|e| e.to_string())?;
+            let font = ("sans-serif", 16).into_font().color(&RGBColor(90, 90, 90));
+            for (k, line) in self.note_lines().iter().enumerate() {
+                n.draw_text(line, &font, (12, 8 + (k as u32 * NOTE_LINE_H) as i32))
+                    .map_err(|e| e.to_string())?;
+            }
         }
         Ok(())
     }
@@ -226,6 +258,16 @@ fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     } else {
         None
     }
+}
+
+/// A band level for a legend: four significant digits, written in the shortest form (1.2999999999999998 → "1.3",
+/// 1.48e-4 → "0.000148").
+pub fn legend_number(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let rounded: f64 = format!("{v:.3e}").parse().unwrap_or(v);
+    rounded.to_string()
 }
 
 impl Chart {
@@ -285,9 +327,16 @@ impl Chart {
             // One legend entry per band, highest first.
             for k in (0..=h.levels.len()).rev() {
                 let label = match k {
-                    0 => format!("< {} {}", h.levels[0], h.unit),
-                    k if k == h.levels.len() => format!(">= {} {}", h.levels[k - 1], h.unit),
-                    k => format!("{}-{} {}", h.levels[k - 1], h.levels[k], h.unit),
+                    0 => format!("< {} {}", legend_number(h.levels[0]), h.unit),
+                    k if k == h.levels.len() => {
+                        format!(">= {} {}", legend_number(h.levels[k - 1]), h.unit)
+                    }
+                    k => format!(
+                        "{}-{} {}",
+                        legend_number(h.levels[k - 1]),
+                        legend_number(h.levels[k]),
+                        h.unit
+                    ),
                 };
                 let c = h.color(k);
                 chart
@@ -359,5 +408,29 @@ impl Chart {
             .draw()
             .map_err(e)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::legend_number;
+
+    #[test]
+    fn notes_wrap_at_spaces_within_the_width() {
+        let text = "quick profile: t/R = 1e-3, error bars from coarse meshes; the energy axis stops at twice the median";
+        let lines = super::wrap(text, 30);
+        assert!(lines.len() > 2, "{lines:?}");
+        assert!(lines.iter().all(|l| l.chars().count() <= 30), "{lines:?}");
+        assert_eq!(lines.join(" "), text);
+        assert!(super::wrap("", 30).is_empty());
+    }
+
+    #[test]
+    fn legend_numbers_are_short() {
+        assert_eq!(legend_number(1.2999999999999998), "1.3");
+        assert_eq!(legend_number(1.5499999999999998), "1.55");
+        assert_eq!(legend_number(25.0), "25");
+        assert_eq!(legend_number(1.4826e-4), "0.0001483");
+        assert_eq!(legend_number(-0.5), "-0.5");
     }
 }

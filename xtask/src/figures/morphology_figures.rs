@@ -517,6 +517,31 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
     })
 }
 
+/// The energy axis of one Figure 3 panel: from just below the lowest energy to the top of the highest error bar, but
+/// at most twice the panel's median energy, so that the divergence near v̄ = 1 (E/8πB in the hundreds) does not
+/// flatten the curves whose differences the figure is about. None for an empty panel (automatic range).
+fn fig3_y_range(values: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let mut energies: Vec<f64> = values
+        .iter()
+        .map(|v| v.0)
+        .filter(|e| e.is_finite())
+        .collect();
+    if energies.is_empty() {
+        return None;
+    }
+    energies.sort_by(f64::total_cmp);
+    let median = energies[energies.len() / 2];
+    let lowest = energies[0];
+    let top = values
+        .iter()
+        .map(|(e, err)| e + if err.is_finite() { *err } else { 0.0 })
+        .filter(|v| v.is_finite())
+        .fold(lowest, f64::max)
+        .min(2.0 * median);
+    let span = (top - lowest).max(1e-6 * lowest.abs().max(1.0));
+    Some((lowest - 0.08 * span, top + 0.04 * span))
+}
+
 /// Surface Evolver 2.70's time per point on this problem (issue 6, measured on this kind of machine at Y = 10⁸ and
 /// about 2.5·10³ facets, 16 grid points): 30-45 s, without reaching the 10⁻⁹ step in 120 Newton iterations; its
 /// 10⁴-facet runs blew up during the volume ramp.
@@ -670,12 +695,22 @@ pub(super) fn fig3(opts: &Options, d: &SweepData, report: &mut Report) -> Result
     csv.write(&opts.out.join("fig3_elastic_energy.csv"))?;
     conv.write(&opts.out.join("fig3_mesh_convergence.csv"))?;
     let mut panels = Vec::new();
+    let mut clipped = false;
     for (k, &phi) in p.solid_area_fractions.iter().enumerate() {
+        let values: Vec<(f64, f64)> = d
+            .rows
+            .iter()
+            .filter(|r| r.point.solid_area_fraction == phi)
+            .map(|r| (r.get("energy_over_8pi_b"), r.get("energy_error_estimate")))
+            .collect();
+        let y_range = fig3_y_range(&values);
+        clipped |= y_range.is_some_and(|(_, hi)| values.iter().any(|(e, err)| e + err > hi));
         let mut chart = Chart {
             title: format!("Figure 3{}: φs = {phi}", (b'A' + k as u8) as char),
             x_label: "reduced volume v̄".into(),
             y_label: "elastic energy E / 8πB".into(),
             legend_lower_right: false,
+            y_range,
             ..Default::default()
         };
         for &alpha in p.alphas {
@@ -713,11 +748,14 @@ pub(super) fn fig3(opts: &Options, d: &SweepData, report: &mut Report) -> Result
         }
         panels.push(chart);
     }
-    Figure {
-        panels,
-        note: resolution_note(d),
+    let mut note = resolution_note(d);
+    if clipped {
+        note.push_str(
+            " The energy axis stops at twice the panel's median energy: the divergence toward v̄ = 1 continues \
+             off the top (values in fig3_elastic_energy.csv).",
+        );
     }
-    .save(&opts.out.join("fig3_elastic_energy"))?;
+    Figure { panels, note }.save(&opts.out.join("fig3_elastic_energy"))?;
     report.section(
         "Figure 3: trends checked on the computed energies",
         fig3_trends(d),
@@ -1504,4 +1542,32 @@ fn percentile_abs<'a>(fields: impl Iterator<Item = &'a [f64]>, q: f64) -> f64 {
     }
     all.sort_by(f64::total_cmp);
     all[((q * (all.len() - 1) as f64) as usize).min(all.len() - 1)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fig3_y_range;
+
+    #[test]
+    fn fig3_axis_keeps_ordinary_panels_whole_and_cuts_the_divergence() {
+        // No divergence: the axis covers every error bar.
+        let flat = [(1.03, 0.002), (1.02, 0.001), (1.01, 0.003)];
+        let (lo, hi) = fig3_y_range(&flat).unwrap();
+        assert!(lo < 1.01 && hi >= 1.032, "{lo} {hi}");
+        // The compact curve's divergence (E/8πB = 324 at v̄ = 0.999) stops at twice the median.
+        let diverging = [
+            (1.05, 0.001),
+            (1.06, 0.001),
+            (1.13, 0.01),
+            (2.5, 0.3),
+            (324.0, 210.0),
+        ];
+        let (lo, hi) = fig3_y_range(&diverging).unwrap();
+        assert!(
+            lo < 1.05 && (2.0 * 1.13..2.0 * 1.13 * 1.1).contains(&hi),
+            "{lo} {hi}"
+        );
+        assert!(fig3_y_range(&[]).is_none());
+        assert!(fig3_y_range(&[(f64::NAN, 0.0)]).is_none());
+    }
 }
