@@ -55,6 +55,54 @@ pub fn derivative_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
     Ok((0..n).map(|i| d3(i.clamp(1, n - 2) - 1, i)).collect())
 }
 
+/// Leading truncation error of [`derivative_nonuniform`] at every sample, signed so that
+/// `derivative + truncation` estimates y'(x): for the quadratic through the stencil {x_a, x_b, x_c} ∋ x_i the error of
+/// its derivative at x_i is (y'''/6) Π_{j ≠ i}(x_i − x_j), and y'''/6 is estimated by the third divided difference of
+/// the stencil and its next sample (exact for cubics). Needs at least 4 strictly increasing abscissae.
+///
+/// ```
+/// use morphology::legendre::{derivative_nonuniform, derivative_truncation_nonuniform};
+/// let x = [0.98, 0.985, 0.99, 0.993, 0.996];
+/// let y: Vec<f64> = x.iter().map(|v| v * v * v).collect();
+/// let d = derivative_nonuniform(&x, &y).unwrap();
+/// let t = derivative_truncation_nonuniform(&x, &y).unwrap();
+/// for i in 0..x.len() {
+///     assert!((d[i] + t[i] - 3.0 * x[i] * x[i]).abs() < 1e-9);
+/// }
+/// ```
+pub fn derivative_truncation_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
+    let n = x.len();
+    if n < 4 {
+        return Err(MorphologyError::OutOfRange {
+            field: "reduced_volumes",
+            value: format!("{n} points"),
+            valid: "at least 4 for a truncation estimate".into(),
+        });
+    }
+    derivative_nonuniform(x, y)?;
+    let divided = |i0: usize| {
+        // Third divided difference y[x_i0, …, x_i0+3] = y'''/6 for a cubic.
+        let mut c: Vec<f64> = y[i0..i0 + 4].to_vec();
+        for order in 1..4 {
+            for k in (order..4).rev() {
+                c[k] = (c[k] - c[k - 1]) / (x[i0 + k] - x[i0 + k - order]);
+            }
+        }
+        c[3]
+    };
+    Ok((0..n)
+        .map(|i| {
+            let i0 = i.clamp(1, n - 2) - 1;
+            let third = divided(i0.min(n - 4));
+            let omega: f64 = (i0..i0 + 3)
+                .filter(|&j| j != i)
+                .map(|j| x[i] - x[j])
+                .product();
+            third * omega
+        })
+        .collect())
+}
+
 /// τ R²/B along one curve e(v̄) of Figure 3 at fixed φs and α, ignoring ∂e/∂φs (which needs neighbouring φs
 /// curves; pass it through [`reduced_tension`] when it is available).
 pub fn tension_along_curve(
@@ -111,6 +159,32 @@ mod tests {
         };
         let order = (err(2e-3) / err(1e-3)).log2();
         assert!((order - 2.0).abs() < 0.2, "{order}");
+    }
+
+    /// On Figure 3's kind of divergent energy the estimate captures the actual error of the three-point derivative
+    /// (the full grid's v̄ spacing; the ends of the stencil are the worst case).
+    #[test]
+    fn truncation_estimate_tracks_the_actual_error() {
+        let x = [0.98, 0.983, 0.985, 0.987, 0.99, 0.992, 0.994, 0.995];
+        let y: Vec<f64> = x.iter().map(|v| 1.0 / (1.0 - v)).collect();
+        let d = derivative_nonuniform(&x, &y).unwrap();
+        let t = derivative_truncation_nonuniform(&x, &y).unwrap();
+        for i in 0..x.len() {
+            let actual = 1.0 / (1.0 - x[i]).powi(2) - d[i];
+            let ratio = t[i] / actual;
+            assert!(
+                (0.3..3.0).contains(&ratio),
+                "v̄ = {}: {} against {}",
+                x[i],
+                t[i],
+                actual
+            );
+            assert!(
+                (d[i] + t[i] - 1.0 / (1.0 - x[i]).powi(2)).abs() < actual.abs(),
+                "the estimate improves it"
+            );
+        }
+        assert!(derivative_truncation_nonuniform(&x[..3], &y[..3]).is_err());
     }
 
     #[test]

@@ -909,7 +909,9 @@ fn legendre_check(opts: &Options, d: &SweepData, report: &mut Report) -> Result<
         "τR²/B (B = 1, A = 4πR²) from 3 v̄ ∂e/∂v̄ + 2 φs ∂e/∂φs (three-point derivatives of the fine energies, \
          `morphology::legendre`; ∂e/∂φs from the neighbouring φs curves, one-sided with two) against the fluid-area \
          multiplier ν₁ of the fine minimisation (τ = −∂E/∂A_f = ν₁ from L = E + Σ ν (c − c₀)). Error estimate: \
-         |ν₁(fine) − ν₁(coarse)| plus 3 v̄ |∂δ/∂v̄|, δ the signed discretisation error of the energies.\n\n\
+         |ν₁(fine) − ν₁(coarse)| plus 3 v̄ (|∂δ/∂v̄| + |T|), δ the signed discretisation error of the energies and T \
+         the truncation error of the three-point ∂e/∂v̄ (`legendre::derivative_truncation_nonuniform`, from the third \
+         divided difference; zero on curves of 3 points). The φs derivative's truncation is not estimated (3 φs).\n\n\
          | α | φs | v̄ | Legendre | multiplier | difference | error estimate | within |\n|---|---|---|---|---|---|---|---|\n",
     );
     let (mut n, mut within, mut sign_ok, mut tight) = (0, 0, 0, 0);
@@ -935,12 +937,20 @@ fn legendre_check(opts: &Options, d: &SweepData, report: &mut Report) -> Result<
                 .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?;
             let de_err = legendre::derivative_nonuniform(&v, &err)
                 .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?;
+            // Truncation error of the three-point v̄ derivative itself (needs 4 v̄; zero with 3).
+            let de_trunc = if v.len() >= 4 {
+                legendre::derivative_truncation_nonuniform(&v, &e)
+                    .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?
+            } else {
+                vec![0.0; v.len()]
+            };
             for (i, r) in c.iter().enumerate() {
                 let dphi = dphi(d, alpha, phi, v[i]);
                 let t = legendre::reduced_tension(v[i], phi, de[i], dphi);
                 let mult = r.get("fluid_area_multiplier");
                 let coarse = r.get("coarse_fluid_area_multiplier");
-                let est = (mult - coarse).abs() + 3.0 * v[i] * de_err[i].abs();
+                let est =
+                    (mult - coarse).abs() + 3.0 * v[i] * (de_err[i].abs() + de_trunc[i].abs());
                 let diff = t - mult;
                 n += 1;
                 if diff.abs() <= est {
