@@ -510,15 +510,13 @@ pub fn relax_composite(
     // symmetry), the state is polished in the full space with saddle escapes and
     // kept if that converges lower.
     if best.full_space_lowest_eigenvalue.is_some_and(|l| l < 0.0) {
-        if let Ok((problem, outcome, solver)) = polish_in_full_space(protocol, &best, observer) {
+        if let Ok((problem, outcome)) = polish_in_full_space(protocol, &best, observer) {
             if outcome.state.energy <= best.outcome.state.energy {
                 best.iterations += outcome.iterations;
                 best.full_space_lowest_eigenvalue = outcome.lowest_eigenvalue;
                 best.report = problem.report(&outcome.state.x)?;
                 best.problem = problem;
                 best.outcome = outcome;
-                drop(solver);
-                best.solver = None;
             }
         }
     }
@@ -527,18 +525,19 @@ pub fn relax_composite(
 }
 
 /// The final run again in the full space (normal-only fluid steps, no symmetry) from
-/// a mirror-reduced state, with the caller's settings (saddle escapes included).
+/// a mirror-reduced state, with the caller's settings (saddle escapes included). Its
+/// workspace is dropped on return (peak memory; `Relaxation::stiffen` rebuilds one).
 fn polish_in_full_space(
     protocol: &Protocol,
     relaxed: &Relaxation,
     observer: &mut dyn FnMut(Progress),
-) -> Result<(VesicleProblem, Outcome, Minimizer), MinimizeError> {
+) -> Result<(VesicleProblem, Outcome), MinimizeError> {
     let problem = relaxed.problem.full_space(&relaxed.outcome.state.x)?;
     let mut solver = Minimizer::new(&problem.problem, protocol.settings.clone())?;
     let outcome = solver.minimize_with(&problem.problem, &relaxed.outcome.state.x, &mut |r| {
         observer(Progress::Iteration(Stage::Final, r))
     })?;
-    Ok((problem, outcome, solver))
+    Ok((problem, outcome))
 }
 
 /// One run of the protocol on `mesh` (mirror planes of the symmetric step mode: x = 0
