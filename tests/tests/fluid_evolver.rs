@@ -10,6 +10,8 @@
 //! same function?) from the convergence (the same minimum?). Skipped, with a printed reason,
 //! where `evolver-nox-d` is absent.
 
+mod common;
+
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::io::Read as _;
@@ -29,17 +31,6 @@ const EVOLVER_BUDGET: usize = 200;
 const EVOLVER_ENERGY_CHANGE: f64 = 1e-12;
 /// Wall-clock budget of one Evolver run.
 const EVOLVER_TIMEOUT: Duration = Duration::from_secs(45);
-
-/// The prolate start of `minimize/tests/vesicle.rs`: an icosphere stretched along z and
-/// squeezed along x, so that ∇A and ∇V are independent.
-fn prolate_start(subdivisions: u32) -> mesh::Surface {
-    let mut surface = mesh::icosphere(subdivisions).unwrap();
-    for p in surface.positions_mut() {
-        p.z *= 1.25;
-        p.x *= 0.95;
-    }
-    surface
-}
 
 /// The extents of the flat coordinates `x` along x, y and z, sorted.
 fn extents(x: &[f64]) -> [f64; 3] {
@@ -269,7 +260,7 @@ fn fluid_vesicle_at_reduced_volume_0p9_agrees_with_surface_evolver() {
         }
         return;
     };
-    let surface = prolate_start(3);
+    let surface = common::prolate_start(3);
     let params = elastic::Parameters::default();
     let eight_pi_b = 8.0 * PI * params.bending_modulus;
     // Ours = 2B × Evolver's star_perp_sq_mean_curvature (elastic/tests/evolver_agreement.rs).

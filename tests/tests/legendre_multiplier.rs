@@ -7,6 +7,8 @@
 //! only differences left are the finite-difference truncation (estimated by
 //! `legendre::derivative_truncation_nonuniform`) and the convergence tolerance.
 
+mod common;
+
 use minimize::{Minimizer, Settings, StepMode, VesicleProblem};
 use morphology::legendre;
 
@@ -14,11 +16,7 @@ use morphology::legendre;
 /// (τ_V = −3Vν_V/8π, equal to τ_A by the scaling relation 2Aν_A + 3Vν_V = 0 of a scale-invariant energy) of the
 /// fluid vesicle relaxed at `reduced_volume`.
 fn relax(reduced_volume: f64) -> (f64, f64, f64) {
-    let mut surface = mesh::icosphere(3).unwrap();
-    for p in surface.positions_mut() {
-        p.z *= 1.25;
-        p.x *= 0.95;
-    }
+    let surface = common::prolate_start(3);
     let params = elastic::Parameters::default();
     let v = VesicleProblem::with_step_mode(
         &surface,
