@@ -31,18 +31,8 @@ pub fn reduced_tension(
 /// Derivative of sampled y(x) at every sample by the three-point formula for non-uniform grids (second order;
 /// one-sided at the ends). Needs at least 3 strictly increasing abscissae.
 pub fn derivative_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
+    check_samples(x, y, 3)?;
     let n = x.len();
-    if n < 3
-        || y.len() != n
-        || x.windows(2)
-            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-    {
-        return Err(MorphologyError::OutOfRange {
-            field: "reduced_volumes",
-            value: format!("{n} points"),
-            valid: "at least 3 strictly increasing values with one energy each".into(),
-        });
-    }
     let d3 = |i0: usize, i: usize| {
         let (x0, x1, x2) = (x[i0], x[i0 + 1], x[i0 + 2]);
         let (y0, y1, y2) = (y[i0], y[i0 + 1], y[i0 + 2]);
@@ -52,7 +42,29 @@ pub fn derivative_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
             + y1 * (2.0 * t - x0 - x2) / ((x1 - x0) * (x1 - x2))
             + y2 * (2.0 * t - x0 - x1) / ((x2 - x0) * (x2 - x1))
     };
-    Ok((0..n).map(|i| d3(i.clamp(1, n - 2) - 1, i)).collect())
+    Ok((0..n).map(|i| d3(stencil_start(i, n), i)).collect())
+}
+
+/// At least `min` strictly increasing abscissae, one ordinate each.
+fn check_samples(x: &[f64], y: &[f64], min: usize) -> Result<()> {
+    let n = x.len();
+    if n < min
+        || y.len() != n
+        || x.windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
+        return Err(MorphologyError::OutOfRange {
+            field: "reduced_volumes",
+            value: format!("{n} points"),
+            valid: format!("at least {min} strictly increasing values with one energy each"),
+        });
+    }
+    Ok(())
+}
+
+/// First sample of the three-point stencil of sample `i` of `n` (centred, one-sided at the ends).
+fn stencil_start(i: usize, n: usize) -> usize {
+    i.clamp(1, n - 2) - 1
 }
 
 /// Leading truncation error of [`derivative_nonuniform`] at every sample, signed so that
@@ -71,15 +83,8 @@ pub fn derivative_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
 /// }
 /// ```
 pub fn derivative_truncation_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
+    check_samples(x, y, 4)?;
     let n = x.len();
-    if n < 4 {
-        return Err(MorphologyError::OutOfRange {
-            field: "reduced_volumes",
-            value: format!("{n} points"),
-            valid: "at least 4 for a truncation estimate".into(),
-        });
-    }
-    derivative_nonuniform(x, y)?;
     let divided = |i0: usize| {
         // Third divided difference y[x_i0, …, x_i0+3] = y'''/6 for a cubic.
         let mut c: Vec<f64> = y[i0..i0 + 4].to_vec();
@@ -92,7 +97,7 @@ pub fn derivative_truncation_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>
     };
     Ok((0..n)
         .map(|i| {
-            let i0 = i.clamp(1, n - 2) - 1;
+            let i0 = stencil_start(i, n);
             let third = divided(i0.min(n - 4));
             let omega: f64 = (i0..i0 + 3)
                 .filter(|&j| j != i)
