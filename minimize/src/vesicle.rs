@@ -728,14 +728,40 @@ impl VesicleProblem {
                 expected: "finite and > 0",
             });
         }
-        let idx = *self
+        self.set_fluid_area_at_fixed_volume(fluid_area)?;
+        self.set_reduced_volume(reduced_volume)
+    }
+
+    /// Index of the fluid-area constraint among the problem's constraints (its multiplier
+    /// is the fluid tension τ = −∂E/∂A\_fluid at fixed V and A\_solid).
+    pub fn fluid_area_index(&self) -> usize {
+        *self
             .area_indices
             .last()
-            .expect("every vesicle has a fluid area");
+            .expect("every vesicle has a fluid area")
+    }
+
+    /// The current fluid-area target.
+    pub fn fluid_area_target(&self) -> f64 {
+        self.problem.constraints()[self.fluid_area_index()].target
+    }
+
+    /// Sets the fluid-area target and leaves the volume target where it is (so v̄ changes
+    /// with the total area): the perturbation whose energy change defines the fluid
+    /// tension τ = −∂E/∂A\_fluid at fixed V and A\_solid.
+    pub fn set_fluid_area_at_fixed_volume(&mut self, fluid_area: f64) -> Result<(), MinimizeError> {
+        if !(fluid_area > 0.0 && fluid_area.is_finite()) {
+            return Err(MinimizeError::InvalidInput {
+                field: "fluid_area",
+                value: fluid_area.to_string(),
+                expected: "finite and > 0",
+            });
+        }
+        let idx = self.fluid_area_index();
         let old = self.problem.constraints()[idx].target;
         self.problem.set_target(idx, fluid_area)?;
         self.total_area += fluid_area - old;
-        self.set_reduced_volume(reduced_volume)
+        Ok(())
     }
 
     /// Number of area constraints (1 for a fluid vesicle, 2 with a solid).

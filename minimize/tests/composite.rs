@@ -115,3 +115,61 @@ fn mirror_reduced_relaxation_matches_the_full_space_one() {
     assert!(lowest > 0.0, "full-space lowest eigenvalue {lowest}");
     assert_eq!(b.full_space_lowest_eigenvalue, b.outcome.lowest_eigenvalue);
 }
+
+#[test]
+fn branch_tension_equals_the_fluid_area_multiplier() {
+    // The Legendre transform on the state's own branch (issue 7: the tension is the
+    // derivative of the energy): re-converged energies at A_fluid (1 ± h), (1 ± 2h) with
+    // V and A_solid held give −∂E/∂A_fluid, which the envelope theorem makes equal to
+    // the fluid-area multiplier on the same mesh.
+    let spec = mesh::CompositeSpec::new(1.4, 0.04, 600);
+    let protocol = Protocol::new(spec, 1e-3, 0.4, 0.99);
+    let mut r = relax_composite(&protocol, &mut |_| {}).unwrap();
+    let before = (
+        r.problem.fluid_area_target(),
+        r.outcome.state.energy,
+        r.outcome.state.x.clone(),
+    );
+    let t = r
+        .fluid_tension_along_branch(&protocol.settings, 5e-5)
+        .unwrap();
+    let nu = t.multiplier;
+    // Measured: τ = −4.8849427, ν = −4.8849419 (estimate 2.2e-5), state's ν −4.8848693.
+    assert_eq!(
+        t.state_multiplier,
+        r.outcome.state.multipliers[r.problem.fluid_area_index()]
+    );
+    // Exact up to the truncation of the differences: the same parametrisation.
+    assert!(
+        (t.tension - nu).abs() <= t.error_estimate,
+        "branch tension {} vs multiplier {nu} (estimate {:e})",
+        t.tension,
+        t.error_estimate
+    );
+    // The relaxation's own multiplier: off by the tangential stationarity that
+    // normal-only fluid steps leave, far below the discretisation error (~1e-3).
+    assert!(
+        (t.tension - t.state_multiplier).abs() < 1e-4 * nu.abs(),
+        "branch tension {} vs the state's multiplier {}",
+        t.tension,
+        t.state_multiplier
+    );
+    assert!(
+        t.error_estimate < 1e-4 * nu.abs(),
+        "estimate {:e}",
+        t.error_estimate
+    );
+    assert!(t.iterations > 0);
+    // The problem and the converged state are left as they were.
+    assert_eq!(r.problem.fluid_area_target(), before.0);
+    assert_eq!(r.outcome.state.energy, before.1);
+    assert_eq!(r.outcome.state.x, before.2);
+    assert_eq!(r.problem.problem.energy(&before.2), before.1);
+    // A step outside (0, 0.01] is a typed error naming the field.
+    for h in [0.0, -1e-4, 0.5, f64::NAN] {
+        let e = r
+            .fluid_tension_along_branch(&protocol.settings, h)
+            .unwrap_err();
+        assert!(e.to_string().contains("relative_step"), "{e}");
+    }
+}
