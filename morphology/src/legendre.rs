@@ -108,6 +108,84 @@ pub fn derivative_truncation_nonuniform(x: &[f64], y: &[f64]) -> Result<Vec<f64>
         .collect())
 }
 
+/// The discrete first law on one interval of a sampled curve: how far the change of y
+/// departs from the trapezoid integral of its sampled derivative, against the
+/// trapezoid's own truncation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstLawResidual {
+    /// y\_{i+1} − y\_i − (x\_{i+1} − x\_i)(y'\_i + y'\_{i+1})/2.
+    pub residual: f64,
+    /// (h³/12)|y'''| with y''' the second divided difference of y' over the three-sample
+    /// stencils that contain the interval (the smaller of the two where there are two:
+    /// an interval next to a jump inflates only one of them).
+    pub truncation: f64,
+}
+
+impl FirstLawResidual {
+    /// |residual| / truncation (infinite when the truncation is zero and the residual
+    /// is not): of order one on one smooth branch; large where the two ends lie on
+    /// different branches of minima.
+    pub fn ratio(&self) -> f64 {
+        if self.residual == 0.0 {
+            0.0
+        } else {
+            self.residual.abs() / self.truncation
+        }
+    }
+}
+
+/// The discrete first law along a curve of minimum energies y(x) whose derivative y'
+/// is known at every sample from the constraint multipliers (for the curves of Figure 3,
+/// ∂e/∂v̄ = −ν\_V/6 with ν\_V the volume multiplier, B = R = 1): on one smooth branch of
+/// minima the energy change over an interval is the integral of y' (envelope theorem), so
+/// the residual is the trapezoid's truncation; a residual far above it says the two ends
+/// are different states, and no finite difference across the interval is a derivative of
+/// either. One entry per interval; needs at least 3 strictly increasing abscissae.
+///
+/// ```
+/// use morphology::legendre::first_law_residuals;
+/// // One branch, y = x³: residual = −h³/12 · y''' exactly, and the estimate finds it.
+/// let x = [0.98, 0.985, 0.99, 0.993];
+/// let y: Vec<f64> = x.iter().map(|v| v * v * v).collect();
+/// let dy: Vec<f64> = x.iter().map(|v| 3.0 * v * v).collect();
+/// for r in first_law_residuals(&x, &y, &dy).unwrap() {
+///     assert!((r.ratio() - 1.0).abs() < 1e-6);
+/// }
+/// ```
+pub fn first_law_residuals(x: &[f64], y: &[f64], dy: &[f64]) -> Result<Vec<FirstLawResidual>> {
+    check_samples(x, y, 3)?;
+    if dy.len() != x.len() {
+        return Err(MorphologyError::OutOfRange {
+            field: "derivatives",
+            value: format!("{} values", dy.len()),
+            valid: format!("one per sample ({})", x.len()),
+        });
+    }
+    let n = x.len();
+    // |y'''| from the second divided difference of y' over samples i0, i0+1, i0+2.
+    let third = |i0: usize| {
+        let s1 = (dy[i0 + 1] - dy[i0]) / (x[i0 + 1] - x[i0]);
+        let s2 = (dy[i0 + 2] - dy[i0 + 1]) / (x[i0 + 2] - x[i0 + 1]);
+        (2.0 * (s2 - s1) / (x[i0 + 2] - x[i0])).abs()
+    };
+    Ok((0..n - 1)
+        .map(|i| {
+            let h = x[i + 1] - x[i];
+            let left = (i >= 1).then(|| third(i - 1));
+            let right = (i + 2 < n).then(|| third(i));
+            let y3 = match (left, right) {
+                (Some(a), Some(b)) => a.min(b),
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => 0.0,
+            };
+            FirstLawResidual {
+                residual: y[i + 1] - y[i] - h * (dy[i] + dy[i + 1]) / 2.0,
+                truncation: h * h * h / 12.0 * y3,
+            }
+        })
+        .collect())
+}
+
 /// τ R²/B along one curve e(v̄) of Figure 3 at fixed φs and α, ignoring ∂e/∂φs (which needs neighbouring φs
 /// curves; pass it through [`reduced_tension`] when it is available).
 pub fn tension_along_curve(
@@ -190,6 +268,36 @@ mod tests {
             );
         }
         assert!(derivative_truncation_nonuniform(&x[..3], &y[..3]).is_err());
+    }
+
+    /// Two branches of minima crossing: the energy along a sweep that jumps from one to
+    /// the other mid-way. Intervals on one branch have ratios of order one; the interval
+    /// across the jump stands out, by orders of magnitude.
+    #[test]
+    fn first_law_flags_a_switch_between_branches() {
+        let x = [0.98, 0.983, 0.985, 0.987, 0.99, 0.992, 0.994];
+        // Energies of Figure 3's size (e ≈ 1, steps of 10⁻³-10⁻²); the lower branch is
+        // 3·10⁻⁴ below with a slightly different slope.
+        let f1 = |v: f64| 1.0 + 2.0 * (v - 0.98).powi(2) + 30.0 * (v - 0.98).powi(3);
+        let d1 = |v: f64| 4.0 * (v - 0.98) + 90.0 * (v - 0.98).powi(2);
+        let f2 = |v: f64| f1(v) - 3e-4 - 0.002 * (v - 0.98);
+        let d2 = |v: f64| d1(v) - 0.002;
+        // Branch 1 for the first four samples, branch 2 after.
+        let (y, dy): (Vec<f64>, Vec<f64>) = x
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| if i < 4 { (f1(v), d1(v)) } else { (f2(v), d2(v)) })
+            .unzip();
+        let r = first_law_residuals(&x, &y, &dy).unwrap();
+        for (i, ri) in r.iter().enumerate() {
+            if i == 3 {
+                assert!(ri.ratio() > 100.0, "the switch: {ri:?}");
+            } else {
+                assert!(ri.ratio() < 3.0, "interval {i}: {ri:?}");
+            }
+        }
+        assert!(first_law_residuals(&x, &y, &dy[..3]).is_err());
+        assert!(first_law_residuals(&x[..2], &y[..2], &dy[..2]).is_err());
     }
 
     #[test]
