@@ -7,7 +7,9 @@
 //! Every finished point is appended to the results file as one CSV line, written with a single `write` and
 //! flushed to disk before the next point starts, so a run that is killed loses at most the points in flight. A
 //! rerun reads the file, repairs a torn last line (a line without its newline is dropped), and skips every point
-//! already present. `shard = (i, n)` keeps every n-th chain starting at i, so that n independent jobs (a cluster
+//! already present. A point whose solver fails is recorded, with its message, in a second file next to the results
+//! ([`failures_path`], written the same way) and is not run again unless [`SweepOptions::retry_failed`] is set.
+//! `shard = (i, n)` keeps every n-th chain starting at i, so that n independent jobs (a cluster
 //! job array) cover the sweep between them; [`merge`] joins their files.
 //!
 //! The sweep knows nothing about meshes or solvers: the caller passes a closure that minimises one point, given
@@ -17,7 +19,7 @@ use std::{
     collections::{BTreeMap, HashSet},
     fs::OpenOptions,
     io::Write,
-    path::Path,
+    path::{Path, PathBuf},
     sync::Mutex,
     time::Instant,
 };
@@ -103,6 +105,10 @@ pub struct SweepOptions {
     pub shard: (usize, usize),
     /// Order along v̄.
     pub continuation: Continuation,
+    /// Run the points that an earlier run recorded as failed ([`failures_path`]) again. Without it they are
+    /// reported as failed with their recorded message and not run: a deterministic failure costs its full
+    /// solve time on every rerun otherwise (measured: 10 min for the three of the full Figure 3 sweep).
+    pub retry_failed: bool,
 }
 
 /// What happened to one point.
@@ -216,6 +222,93 @@ pub fn open_results(path: &Path, value_columns: &[String]) -> Result<HashSet<Str
     Ok(keys)
 }
 
+/// The file where [`run`] records failed points: `NAME.failed.csv` next to `NAME.csv` (columns: the key columns
+/// and `error`, the solver's message on one line).
+///
+/// ```
+/// use std::path::Path;
+/// let f = morphology::sweep::failures_path(Path::new("out/fig3_sweep.csv"));
+/// assert_eq!(f, Path::new("out/fig3_sweep.failed.csv"));
+/// ```
+pub fn failures_path(results: &Path) -> PathBuf {
+    let stem = results
+        .file_stem()
+        .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
+    results.with_file_name(format!("{stem}.failed.csv"))
+}
+
+const FAILURES_HEADER: &str = "alpha,solid_area_fraction,reduced_volume,facets,error\n";
+
+/// The failures recorded by earlier runs (key → message); none if the file does not exist. A torn last line
+/// (an interrupted write) is ignored; it is overwritten by the next record.
+fn read_failures(path: &Path) -> Result<BTreeMap<String, String>> {
+    let err = |message: String| MorphologyError::ResultsFile {
+        path: path.display().to_string(),
+        message,
+    };
+    if !path.exists() {
+        return Ok(BTreeMap::new());
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
+    let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
+    let mut lines = complete.lines();
+    if let Some(found) = lines.next() {
+        if format!("{found}\n") != FAILURES_HEADER {
+            return Err(err(format!(
+                "the header `{found}` is not `{}`",
+                FAILURES_HEADER.trim_end()
+            )));
+        }
+    }
+    let mut out = BTreeMap::new();
+    for (i, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.splitn(KEY_COLUMNS.len() + 1, ',').collect();
+        if cells.len() != KEY_COLUMNS.len() + 1 {
+            return Err(err(format!(
+                "line {}: expected the key and a message",
+                i + 2
+            )));
+        }
+        out.insert(
+            cells[..KEY_COLUMNS.len()].join(","),
+            cells[KEY_COLUMNS.len()].to_string(),
+        );
+    }
+    Ok(out)
+}
+
+/// Opens the failures file for appending (created with its header; a torn last line cut off).
+fn open_failures(path: &Path) -> Result<std::fs::File> {
+    let err = |message: String| MorphologyError::ResultsFile {
+        path: path.display().to_string(),
+        message,
+    };
+    let text = if path.exists() {
+        std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?
+    } else {
+        String::new()
+    };
+    let keep = text.rfind('\n').map_or(0, |i| i + 1);
+    if keep < text.len() {
+        OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|f| f.set_len(keep as u64))
+            .map_err(|e| err(format!("cannot repair: {e}")))?;
+    }
+    let mut f = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| err(format!("cannot open for appending: {e}")))?;
+    if keep == 0 {
+        f.write_all(FAILURES_HEADER.as_bytes())
+            .and_then(|_| f.sync_data())
+            .map_err(|e| err(format!("cannot write the header: {e}")))?;
+    }
+    Ok(f)
+}
+
 fn header_line(value_columns: &[String]) -> String {
     let mut cols: Vec<&str> = KEY_COLUMNS.to_vec();
     cols.extend(value_columns.iter().map(String::as_str));
@@ -234,7 +327,7 @@ fn header_line(value_columns: &[String]) -> String {
 /// let file = dir.join("sweep.csv");
 /// let points = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99], 100);
 /// let opts = SweepOptions { value_columns: vec!["energy_over_8pi_b".into()], shard: (0, 1),
-///                           continuation: Continuation::Inflating };
+///                           continuation: Continuation::Inflating, retry_failed: false };
 /// let solve = |p: &morphology::sweep::SweepPoint, _warm: Option<f64>| -> Result<(Vec<f64>, f64), String> {
 ///     Ok((vec![1.0 / (1.0 - p.reduced_volume)], p.reduced_volume))
 /// };
@@ -268,6 +361,15 @@ where
         check_point(p)?;
     }
     let done = open_results(results, &options.value_columns)?;
+    let failures = failures_path(results);
+    if options.retry_failed && failures.exists() {
+        std::fs::remove_file(&failures).map_err(|e| MorphologyError::ResultsFile {
+            path: failures.display().to_string(),
+            message: format!("cannot remove to retry its points: {e}"),
+        })?;
+    }
+    let failed_before = read_failures(&failures)?;
+    let failures_file: Mutex<Option<std::fs::File>> = Mutex::new(None);
     // Chains in a deterministic order (first appearance), points along v̄.
     let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     let mut first_seen: Vec<(u64, u64, usize)> = Vec::new();
@@ -297,7 +399,10 @@ where
     let to_run = chains
         .iter()
         .flatten()
-        .filter(|&&i| !done.contains(&points[i].key()))
+        .filter(|&&i| {
+            let k = points[i].key();
+            !done.contains(&k) && !failed_before.contains_key(&k)
+        })
         .count();
     let file = Mutex::new(OpenOptions::new().append(true).open(results).map_err(|e| {
         MorphologyError::ResultsFile {
@@ -317,6 +422,17 @@ where
                 if done.contains(&p.key()) {
                     warm = None;
                     out.push((i, PointOutcome::Skipped));
+                    continue;
+                }
+                if let Some(message) = failed_before.get(&p.key()) {
+                    warm = None;
+                    out.push((
+                        i,
+                        PointOutcome::Failed(format!(
+                            "{message} (recorded by an earlier run in {}; retry_failed runs it again)",
+                            failures.display()
+                        )),
+                    ));
                     continue;
                 }
                 let outcome = match solve(p, warm.take()) {
@@ -346,6 +462,9 @@ where
                     }
                     Err(message) => PointOutcome::Failed(message),
                 };
+                if let PointOutcome::Failed(message) = &outcome {
+                    record_failure(&failures_file, &failures, &p.key(), message)?;
+                }
                 out.push((i, outcome));
                 let n = {
                     let mut f = finished.lock().unwrap_or_else(|e| e.into_inner());
@@ -371,6 +490,30 @@ where
         }
     }
     Ok(SweepReport { points: report })
+}
+
+/// Appends one failure record (opening the file on the first one), in one write flushed to disk.
+fn record_failure(
+    file: &Mutex<Option<std::fs::File>>,
+    path: &Path,
+    key: &str,
+    message: &str,
+) -> Result<()> {
+    let mut guard = file.lock().unwrap_or_else(|e| e.into_inner());
+    if guard.is_none() {
+        *guard = Some(open_failures(path)?);
+    }
+    let f = guard.as_mut().expect("opened above");
+    let one_line: String = message
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect();
+    f.write_all(format!("{key},{one_line}\n").as_bytes())
+        .and_then(|_| f.sync_data())
+        .map_err(|e| MorphologyError::ResultsFile {
+            path: path.display().to_string(),
+            message: format!("cannot record a failure: {e}"),
+        })
 }
 
 fn append_line(file: &Mutex<std::fs::File>, path: &Path, line: &str) -> Result<()> {

@@ -26,6 +26,7 @@ fn options() -> SweepOptions {
         value_columns: vec!["energy_over_8pi_b".into(), "warm_started".into()],
         shard: (0, 1),
         continuation: Continuation::Inflating,
+        retry_failed: false,
     }
 }
 
@@ -210,4 +211,73 @@ fn header_mismatch_is_an_error_not_a_mixed_file() {
         .to_string();
     assert!(e.contains("does not match"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn failed_points_are_recorded_and_not_rerun_unless_asked() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let dir = temp_dir("failures");
+    let file = dir.join("sweep.csv");
+    let failures = morphology::sweep::failures_path(&file);
+    assert_eq!(failures, dir.join("sweep.failed.csv"));
+    let pts = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99, 0.995], 100);
+    let calls = AtomicUsize::new(0);
+    // Deterministic failure at v̄ = 0.995, with a message over two lines and commas.
+    let solver = |p: &SweepPoint, _warm: Option<()>| -> Result<(Vec<f64>, ()), String> {
+        calls.fetch_add(1, Ordering::SeqCst);
+        if p.reduced_volume == 0.995 {
+            Err("continuation stuck, at v̄ = 0.99\nsecond line".into())
+        } else {
+            Ok((vec![1.0 / (1.0 - p.reduced_volume), 0.0], ()))
+        }
+    };
+    let first = run(&pts, &file, &options(), solver, |_| {}).unwrap();
+    assert_eq!(first.counts(), (4, 0, 2));
+    assert_eq!(calls.load(Ordering::SeqCst), 6);
+    let recorded = std::fs::read_to_string(&failures).unwrap();
+    let lines: Vec<&str> = recorded.lines().collect();
+    assert_eq!(
+        lines[0],
+        "alpha,solid_area_fraction,reduced_volume,facets,error"
+    );
+    assert_eq!(lines.len(), 3, "{recorded}");
+    assert!(lines[1].ends_with(",continuation stuck, at v̄ = 0.99 second line"));
+    // A rerun runs nothing: finished points are skipped, failed ones reported from the record.
+    let again = run(&pts, &file, &options(), solver, |_| {}).unwrap();
+    assert_eq!(again.counts(), (0, 4, 2));
+    assert_eq!(calls.load(Ordering::SeqCst), 6);
+    for (_, o) in &again.points {
+        if let morphology::sweep::PointOutcome::Failed(m) = o {
+            assert!(m.contains("recorded by an earlier run"), "{m}");
+            assert!(m.contains("continuation stuck"), "{m}");
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&failures).unwrap(), recorded);
+    // A torn last record (killed mid-write) is cut off before the next one is appended.
+    std::fs::write(&failures, format!("{recorded}1,0.02,0.9")).unwrap();
+    let retry = SweepOptions {
+        retry_failed: true,
+        ..options()
+    };
+    let third = run(&pts, &file, &retry, solver, |_| {}).unwrap();
+    assert_eq!(third.counts(), (0, 4, 2));
+    assert_eq!(calls.load(Ordering::SeqCst), 8, "retried both");
+    assert_eq!(std::fs::read_to_string(&failures).unwrap(), recorded);
+    std::fs::write(&failures, format!("{recorded}1,0.02,0.9")).unwrap();
+    let ok = |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), String> {
+        Ok((vec![p.reduced_volume, 0.0], ()))
+    };
+    // Without retry, the torn record is ignored on reading.
+    assert_eq!(
+        run(&pts, &file, &options(), ok, |_| {}).unwrap().counts(),
+        (0, 4, 2)
+    );
+    // With retry, the points now succeed and the record is gone.
+    assert_eq!(
+        run(&pts, &file, &retry, ok, |_| {}).unwrap().counts(),
+        (2, 4, 0)
+    );
+    assert!(!failures.exists());
+    assert_eq!(data_lines(&file).len(), 6);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,7 +1,8 @@
 //! Project tasks. Run as `cargo xtask <command>`:
 //!
 //! - `scene FILE.toml [--json]`: run a scene (see the README for the schema).
-//! - `reproduce-figures [--out DIR] [--only fig1c,...] [--full]`: the paper's figures, their data and REPORT.md.
+//! - `reproduce-figures [--out DIR] [--only fig1c,...] [--full] [--retry-failed]`: the paper's figures, their data
+//!   and REPORT.md.
 //! - `work-precision [--out DIR]`: error against run time of the tension solvers (markdown, CSV, plot).
 //! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
 //! - `compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`: our minimiser and Surface
@@ -13,7 +14,7 @@ use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
 
 const USAGE: &str = "usage:
   cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
-  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...] [--full]
+  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...] [--full] [--retry-failed]
   cargo xtask work-precision [--out DIR]
   cargo xtask compare-evolver [--out DIR]
   cargo xtask compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]";
@@ -30,6 +31,10 @@ fn run(args: &[String]) -> Result<(), XtaskError> {
     let (cmd, rest) = args
         .split_first()
         .ok_or_else(|| XtaskError::Usage(format!("no command given\n{USAGE}")))?;
+    if rest.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     match cmd.as_str() {
         "scene" => run_scene(rest),
         "reproduce-figures" => figures::reproduce(&figures::Options::parse(rest)?),

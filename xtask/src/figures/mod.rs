@@ -1,5 +1,6 @@
 //! `cargo xtask reproduce-figures`: the paper's figures as data (CSV) and images (SVG, PNG), and REPORT.md.
 
+mod legendre_check;
 mod mesh_figures;
 pub(crate) mod morphology_figures;
 mod phase_figures;
@@ -39,18 +40,22 @@ pub struct Options {
     pub only: Vec<String>,
     /// The paper's resolution and grids (`--full`) instead of the quick default profile.
     pub full: bool,
+    /// Run the Figure 3 points recorded as failed by an earlier run again (`--retry-failed`).
+    pub retry_failed: bool,
 }
 
 impl Options {
-    /// Parses `[--out DIR] [--only a,b] [--full]`.
+    /// Parses `[--out DIR] [--only a,b] [--full] [--retry-failed]`.
     pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
         let mut out = PathBuf::from("figures");
         let mut only = Vec::new();
         let mut full = false;
+        let mut retry_failed = false;
         let mut it = args.iter();
         while let Some(a) = it.next() {
             match a.as_str() {
                 "--full" => full = true,
+                "--retry-failed" => retry_failed = true,
                 "--out" => {
                     out = PathBuf::from(
                         it.next()
@@ -73,12 +78,17 @@ impl Options {
                 }
                 other => {
                     return Err(XtaskError::Usage(format!(
-                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST, --full)"
+                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST, --full, --retry-failed)"
                     )))
                 }
             }
         }
-        Ok(Self { out, only, full })
+        Ok(Self {
+            out,
+            only,
+            full,
+            retry_failed,
+        })
     }
 
     fn wants(&self, fig: &str) -> bool {

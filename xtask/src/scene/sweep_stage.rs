@@ -12,6 +12,7 @@
 //! # thickness_over_radius = 1e-4       # t/R, [1e-6, 0.1]
 //! # poisson_ratio = 0.4                # (-1, 0.5)
 //! # shard = "0/1"                      # "i/n": this job's share of the chains (cluster job arrays)
+//! # retry_failed = false               # run points recorded in OUTPUT.failed.csv by an earlier run again
 //! [selection]
 //! bending_kt = 25.0
 //! line_energy_kt_per_nm = 1.0
@@ -20,7 +21,8 @@
 //! A relative `output` is relative to the working directory (like `--mesh-out`). Each line of the file holds one
 //! point at both resolutions: `energy_over_8pi_b` (fine mesh) and `energy_error_estimate` = |E_fine − E_coarse|
 //! (see `figures::morphology_figures` for the derivation), with the solver's diagnostics. Failed points are reported
-//! in the JSON (`"status": "failed"` with the error) and not written; the selection leaves out every (φs, v̄) at
+//! in the JSON (`"status": "failed"` with the error), not written to `output` but recorded in `OUTPUT.failed.csv`
+//! (`morphology::sweep::failures_path`), and not run again unless `retry_failed = true`; the selection leaves out every (φs, v̄) at
 //! which an α is missing instead of choosing among the others.
 
 use std::path::PathBuf;
@@ -60,6 +62,8 @@ pub struct SweepSection {
     pub poisson_ratio: Option<f64>,
     /// `"i/n"`, 0 ≤ i < n; default `"0/1"`.
     pub shard: Option<String>,
+    /// Run the points an earlier run recorded as failed again; default false.
+    pub retry_failed: Option<bool>,
 }
 
 /// `[selection]`: the scales of the line energy (Methods, Figure 4).
@@ -104,7 +108,7 @@ pub struct SweepOutput {
     pub done: usize,
     /// Points already in the file.
     pub skipped: usize,
-    /// Points that failed (not written; a rerun retries them).
+    /// Points that failed (not written to the results; recorded in `OUTPUT.failed.csv`).
     pub failed: usize,
     /// Every point of this shard.
     pub points: Vec<SweepPointOutput>,
@@ -281,7 +285,14 @@ impl SweepInputs<'_> {
             poisson_ratio: nu,
             coarse_facets: coarse,
         };
-        let report = run_sweep("sweep", &points, &s.output, &settings, shard)?;
+        let report = run_sweep(
+            "sweep",
+            &points,
+            &s.output,
+            &settings,
+            shard,
+            s.retry_failed.unwrap_or(false),
+        )?;
         let rows = read_rows(&s.output, &points)?;
         let find = |p: &SweepPoint| rows.iter().find(|r| r.point.key() == p.key());
         let (done, skipped, failed) = report.counts();
