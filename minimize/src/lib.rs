@@ -69,7 +69,9 @@ pub use gauge::{
 pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};
-pub use protocol::{relax_composite, BranchTension, Progress, Protocol, Relaxation, Stage, StageRecord, Start};
+pub use protocol::{
+    relax_composite, BranchTension, Progress, Protocol, Relaxation, Stage, StageRecord, Start,
+};
 pub use solver::{
     Counts, FrameUpdates, IterationRecord, Minimizer, Outcome, RestorationMetric, Settings, State,
     StepKind,

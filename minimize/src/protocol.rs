@@ -711,8 +711,8 @@ impl Relaxation {
         let d1 = (energies[3] - energies[1]) / (2.0 * relative_step * a0);
         let d2 = (energies[4] - energies[0]) / (4.0 * relative_step * a0);
         // The minima are converged to a 10⁻⁹ step, far below the energies' rounding.
-        let rounding = 64.0 * f64::EPSILON * self.outcome.state.energy.abs().max(1.0)
-            / (relative_step * a0);
+        let rounding =
+            64.0 * f64::EPSILON * self.outcome.state.energy.abs().max(1.0) / (relative_step * a0);
         Ok(BranchTension {
             tension: -(4.0 * d1 - d2) / 3.0,
             error_estimate: (d1 - d2).abs() / 3.0 + rounding,

@@ -62,8 +62,14 @@ fn check_samples(x: &[f64], y: &[f64], min: usize) -> Result<()> {
     Ok(())
 }
 
-/// First sample of the three-point stencil of sample `i` of `n` (centred, one-sided at the ends).
-fn stencil_start(i: usize, n: usize) -> usize {
+/// First sample of the three-point stencil of sample `i` of `n` (centred, one-sided at the ends) that
+/// [`derivative_nonuniform`] uses; needs n ≥ 3.
+///
+/// ```
+/// use morphology::legendre::stencil_start;
+/// assert_eq!((stencil_start(0, 5), stencil_start(2, 5), stencil_start(4, 5)), (0, 1, 2));
+/// ```
+pub fn stencil_start(i: usize, n: usize) -> usize {
     i.clamp(1, n - 2) - 1
 }
 
@@ -286,7 +292,13 @@ mod tests {
         let (y, dy): (Vec<f64>, Vec<f64>) = x
             .iter()
             .enumerate()
-            .map(|(i, &v)| if i < 4 { (f1(v), d1(v)) } else { (f2(v), d2(v)) })
+            .map(|(i, &v)| {
+                if i < 4 {
+                    (f1(v), d1(v))
+                } else {
+                    (f2(v), d2(v))
+                }
+            })
             .unzip();
         let r = first_law_residuals(&x, &y, &dy).unwrap();
         for (i, ri) in r.iter().enumerate() {

@@ -186,5 +186,31 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
     for alpha in ["| 1 | 6 |", "| 1.4 | 6 |", "| 2.1 | 6 |"] {
         assert!(timing.contains(alpha), "{alpha}: {timing}");
     }
+    // Issue 7: the Legendre check, with at least one point relaxed again (the sweep is deterministic: the same
+    // energy to the last digit) and its tension along its own branch equal to its multiplier.
+    let legendre = report
+        .split("## Tension as the Legendre transform of the energy")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("the Legendre section");
+    let branch = legendre
+        .split("### Along each state's own branch")
+        .nth(1)
+        .expect("the branch table");
+    let rows: Vec<&str> = branch
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| α"))
+        .collect();
+    assert!(!rows.is_empty(), "{branch}");
+    for r in &rows {
+        assert!(r.contains("| yes | yes |"), "reproduced and agrees: {r}");
+    }
+    assert!(legendre.contains("**PASS**"), "{legendre}");
+    let csv = std::fs::read_to_string(dir.join("fig3_legendre_tension.csv")).unwrap();
+    assert!(csv
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",error_estimate,first_law_ratio"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -32,7 +32,6 @@ use std::{collections::BTreeMap, fmt::Write as _, path::Path, time::Instant};
 
 use minimize::{relax_composite, Par, Protocol};
 use morphology::{
-    legendre,
     selection::{select, EnergyPoint, Selection},
     sweep::{self, Continuation, PointOutcome, SweepOptions, SweepPoint, SweepReport},
     LineEnergyScale,
@@ -158,7 +157,21 @@ pub(crate) fn value_columns() -> Vec<String> {
 /// so a smaller target alone hardly coarsens it (measured: targets 200 and 400 give 3264 and 3360 facets). The
 /// coarse level therefore also scales the outline edge by the same factor as the background edge,
 /// h0_c = h0_f √(N_f/N_c), so that every edge length grows by √(N_f/N_c) and h ∝ N^{-1/2} holds.
-fn relax(p: &SweepPoint, facets: usize, s: &PointSettings) -> Result<minimize::Relaxation, String> {
+pub(super) fn relax(
+    p: &SweepPoint,
+    facets: usize,
+    s: &PointSettings,
+) -> Result<minimize::Relaxation, String> {
+    let protocol = point_protocol(p, facets, s)?;
+    relax_composite(&protocol, &mut |_| {}).map_err(|e| format!("{facets} target facets: {e}"))
+}
+
+/// The protocol of [`relax`] (mesh spec, t/R, ν, v̄; sequential factorisations).
+pub(super) fn point_protocol(
+    p: &SweepPoint,
+    facets: usize,
+    s: &PointSettings,
+) -> Result<Protocol, String> {
     let mut spec = mesh::CompositeSpec::new(p.alpha, p.solid_area_fraction, facets);
     if facets < p.facets {
         let h_bg = |n: usize| (16.0 * std::f64::consts::PI / (3f64.sqrt() * n as f64)).sqrt();
@@ -180,7 +193,7 @@ fn relax(p: &SweepPoint, facets: usize, s: &PointSettings) -> Result<minimize::R
     );
     protocol.settings.par = Par::Seq;
     protocol.stage_settings.par = Par::Seq;
-    relax_composite(&protocol, &mut |_| {}).map_err(|e| format!("{facets} target facets: {e}"))
+    Ok(protocol)
 }
 
 /// Minimises one sweep point at both resolutions and returns the values of [`VALUE_COLUMNS`].
@@ -265,11 +278,13 @@ pub(crate) fn run_sweep(
     results: &Path,
     settings: &PointSettings,
     shard: (usize, usize),
+    retry_failed: bool,
 ) -> Result<SweepReport, XtaskError> {
     let options = SweepOptions {
         value_columns: value_columns(),
         shard,
         continuation: Continuation::Inflating,
+        retry_failed,
     };
     let report = sweep::run(
         points,
@@ -403,8 +418,8 @@ pub(crate) fn selections(
 
 /// The sweep of one run of `reproduce-figures`, shared by the figures that need it.
 pub(super) struct SweepData {
-    profile: SweepProfile,
-    rows: Vec<Row>,
+    pub(super) profile: SweepProfile,
+    pub(super) rows: Vec<Row>,
     missing: usize,
 }
 
@@ -445,7 +460,14 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
         results.display()
     );
     let start = Instant::now();
-    let sweep_report = run_sweep("fig3", &points, &results, &settings, (0, 1))?;
+    let sweep_report = run_sweep(
+        "fig3",
+        &points,
+        &results,
+        &settings,
+        (0, 1),
+        opts.retry_failed,
+    )?;
     let wall = start.elapsed().as_secs_f64();
     let (done, skipped, failed_n) = sweep_report.counts();
     let failed: Vec<(SweepPoint, String)> = sweep_report
@@ -496,7 +518,8 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
     );
     body.push_str(&solver_time_table(&rows));
     if !failed.is_empty() {
-        body.push_str("\nFailed points (not in the figures; a rerun retries them):\n\n| α | φs | v̄ | error |\n|---|---|---|---|\n");
+        body.push_str("\nFailed points (not in the figures; recorded in `fig3_sweep.failed.csv`, a rerun reports them without running \
+             them, `--retry-failed` runs them again):\n\n| α | φs | v̄ | error |\n|---|---|---|---|\n");
         for (p, m) in &failed {
             let _ = writeln!(
                 body,
@@ -626,7 +649,7 @@ fn alpha_color(profile: &SweepProfile, alpha: f64) -> RGBColor {
 }
 
 /// Rows of one (α, φs) curve, in increasing v̄.
-fn curve(rows: &[Row], alpha: f64, phi: f64) -> Vec<&Row> {
+pub(super) fn curve(rows: &[Row], alpha: f64, phi: f64) -> Vec<&Row> {
     let mut c: Vec<&Row> = rows
         .iter()
         .filter(|r| r.point.alpha == alpha && r.point.solid_area_fraction == phi)
@@ -635,7 +658,7 @@ fn curve(rows: &[Row], alpha: f64, phi: f64) -> Vec<&Row> {
     c
 }
 
-fn find(rows: &[Row], alpha: f64, phi: f64, v: f64) -> Option<&Row> {
+pub(super) fn find(rows: &[Row], alpha: f64, phi: f64, v: f64) -> Option<&Row> {
     rows.iter().find(|r| {
         r.point.alpha == alpha && r.point.solid_area_fraction == phi && r.point.reduced_volume == v
     })
@@ -760,11 +783,11 @@ pub(super) fn fig3(opts: &Options, d: &SweepData, report: &mut Report) -> Result
         "Figure 3: trends checked on the computed energies",
         fig3_trends(d),
     );
-    legendre_check(opts, d, report)?;
+    super::legendre_check::legendre_check(opts, d, report)?;
     Ok(())
 }
 
-fn pass(ok: bool) -> &'static str {
+pub(super) fn pass(ok: bool) -> &'static str {
     if ok {
         "PASS"
     } else {
@@ -888,136 +911,6 @@ fn fig3_trends(d: &SweepData) -> String {
         pass(compared > 0 && ordered == compared)
     );
     s
-}
-
-/// Tension from the energy curves (`morphology::legendre`) against the fluid-area multiplier of the minimiser.
-fn legendre_check(opts: &Options, d: &SweepData, report: &mut Report) -> Result<(), XtaskError> {
-    let p = &d.profile;
-    let mut csv = Csv::new(&[
-        "alpha",
-        "solid_area_fraction",
-        "reduced_volume",
-        "tension_legendre_reduced",
-        "legendre_dv_term",
-        "legendre_dphi_term",
-        "tension_multiplier_reduced",
-        "tension_multiplier_coarse_reduced",
-        "difference",
-        "error_estimate",
-    ]);
-    let mut table = String::from(
-        "τR²/B (B = 1, A = 4πR²) from 3 v̄ ∂e/∂v̄ + 2 φs ∂e/∂φs (three-point derivatives of the fine energies, \
-         `morphology::legendre`; ∂e/∂φs from the neighbouring φs curves, one-sided with two) against the fluid-area \
-         multiplier ν₁ of the fine minimisation (τ = −∂E/∂A_f = ν₁ from L = E + Σ ν (c − c₀)). Error estimate: \
-         |ν₁(fine) − ν₁(coarse)| plus 3 v̄ (|∂δ/∂v̄| + |T|), δ the signed discretisation error of the energies and T \
-         the truncation error of the three-point ∂e/∂v̄ (`legendre::derivative_truncation_nonuniform`, from the third \
-         divided difference; zero on curves of 3 points). The φs derivative's truncation is not estimated (3 φs).\n\n\
-         | α | φs | v̄ | Legendre | multiplier | difference | error estimate | within |\n|---|---|---|---|---|---|---|---|\n",
-    );
-    let (mut n, mut within, mut sign_ok, mut tight) = (0, 0, 0, 0);
-    let mut tight_worst = (0.0f64, 0.0f64);
-    for &alpha in p.alphas {
-        for &phi in p.solid_area_fractions {
-            let c = curve(&d.rows, alpha, phi);
-            if c.len() < 3 {
-                continue;
-            }
-            let v: Vec<f64> = c.iter().map(|r| r.point.reduced_volume).collect();
-            let e: Vec<f64> = c.iter().map(|r| r.get("energy_over_8pi_b")).collect();
-            // Signed discretisation error of each energy: its derivative along v̄ is the error of the Legendre
-            // tension when the error varies smoothly (as it does between meshes of the same construction).
-            let err: Vec<f64> = c
-                .iter()
-                .map(|r| {
-                    let d = r.get("energy_over_8pi_b") - r.get("coarse_energy_over_8pi_b");
-                    d.signum() * r.get("energy_error_estimate")
-                })
-                .collect();
-            let de = legendre::derivative_nonuniform(&v, &e)
-                .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?;
-            let de_err = legendre::derivative_nonuniform(&v, &err)
-                .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?;
-            // Truncation error of the three-point v̄ derivative itself (needs 4 v̄; zero with 3).
-            let de_trunc = if v.len() >= 4 {
-                legendre::derivative_truncation_nonuniform(&v, &e)
-                    .map_err(|e| XtaskError::Compute(format!("Legendre check: {e}")))?
-            } else {
-                vec![0.0; v.len()]
-            };
-            for (i, r) in c.iter().enumerate() {
-                let dphi = dphi(d, alpha, phi, v[i]);
-                let t = legendre::reduced_tension(v[i], phi, de[i], dphi);
-                let mult = r.get("fluid_area_multiplier");
-                let coarse = r.get("coarse_fluid_area_multiplier");
-                let est =
-                    (mult - coarse).abs() + 3.0 * v[i] * (de_err[i].abs() + de_trunc[i].abs());
-                let diff = t - mult;
-                n += 1;
-                if diff.abs() <= est {
-                    within += 1;
-                }
-                if t.signum() == mult.signum() {
-                    sign_ok += 1;
-                }
-                if est < mult.abs() {
-                    tight += 1;
-                    tight_worst.0 = tight_worst.0.max(diff.abs());
-                    tight_worst.1 = tight_worst.1.max(diff.abs() / mult.abs());
-                }
-                csv.row(&[
-                    alpha,
-                    phi,
-                    v[i],
-                    t,
-                    3.0 * v[i] * de[i],
-                    2.0 * phi * dphi,
-                    mult,
-                    coarse,
-                    diff,
-                    est,
-                ]);
-                let _ = writeln!(
-                    table,
-                    "| {alpha} | {phi} | {} | {t:.3} | {mult:.3} | {diff:+.3} | {est:.3} | {} |",
-                    v[i],
-                    if diff.abs() <= est { "yes" } else { "no" }
-                );
-            }
-        }
-    }
-    csv.write(&opts.out.join("fig3_legendre_tension.csv"))?;
-    let _ = write!(
-        table,
-        "\n{within}/{n} points agree within the error estimate; {sign_ok}/{n} have the same sign; {tight}/{n} have an \
-         error estimate below |τ| (a sharp test), and there the largest |difference| is {:.3} (largest relative \
-         {:.1}%). Check (tension agrees with the multiplier to the discretisation error at every point): **{}**\n",
-        tight_worst.0,
-        100.0 * tight_worst.1,
-        pass(n > 0 && within == n)
-    );
-    report.section("Tension as the Legendre transform of the energy", table);
-    Ok(())
-}
-
-/// ∂e/∂φs at (α, v̄) from the neighbouring φs of the grid (three-point with three or more, two-point with two).
-fn dphi(d: &SweepData, alpha: f64, phi: f64, v: f64) -> f64 {
-    let pts: Vec<(f64, f64)> = d
-        .profile
-        .solid_area_fractions
-        .iter()
-        .filter_map(|&q| find(&d.rows, alpha, q, v).map(|r| (q, r.get("energy_over_8pi_b"))))
-        .collect();
-    let Some(i) = pts.iter().position(|x| x.0 == phi) else {
-        return 0.0;
-    };
-    match pts.len() {
-        0 | 1 => 0.0,
-        2 => (pts[1].1 - pts[0].1) / (pts[1].0 - pts[0].0),
-        _ => {
-            let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
-            legendre::derivative_nonuniform(&x, &y).map_or(0.0, |dv| dv[i])
-        }
-    }
 }
 
 /// Level boundaries between consecutive α of the grid, so that each band of a [`Heatmap`] is one α.
