@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let mut protocol = Protocol::new(spec, t_over_r, 0.4, reduced_volume);
     // Knobs: AVERAGING (fraction, default 0.5), FLAT_TOP=1 (start from the SI mesh as
-    // generated), Y0 (Young modulus of the volume ramp).
+    // generated), Y0 (Young modulus of the volume ramp), YOUNG_FACTOR (below).
     if let Some(a) = std::env::var("AVERAGING").ok().and_then(|s| s.parse().ok()) {
         protocol.averaging = a;
     }
@@ -41,6 +41,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(y) = std::env::var("Y0").ok().and_then(|s| s.parse().ok()) {
         protocol.initial_young_modulus = y;
+    }
+    // YOUNG_FACTOR: largest stiffness growth per stage (default √10).
+    if let Some(f) = std::env::var("YOUNG_FACTOR")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        protocol.young_factor = f;
     }
     let mut print = |p: Progress| match p {
         Progress::Stage(s) => println!(
