@@ -187,7 +187,7 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         assert!(timing.contains(alpha), "{alpha}: {timing}");
     }
     // Issue 7: the Legendre check, with at least one point relaxed again (the sweep is deterministic: the same
-    // energy to the last digit) and its tension along its own branch equal to its multiplier.
+    // energy to 10⁻⁹ relative) and its tension along its own branch equal to its multiplier.
     let legendre = report
         .split("## Tension as the Legendre transform of the energy")
         .nth(1)
@@ -203,7 +203,10 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         .collect();
     assert!(!rows.is_empty(), "{branch}");
     for r in &rows {
-        assert!(r.contains("| yes | yes |"), "reproduced and agrees: {r}");
+        assert!(
+            r.contains("| yes (") && r.contains(") | yes |"),
+            "reproduced and agrees: {r}"
+        );
     }
     assert!(legendre.contains("**PASS**"), "{legendre}");
     let csv = std::fs::read_to_string(dir.join("fig3_legendre_tension.csv")).unwrap();

@@ -14,7 +14,7 @@
 //!
 //! Where the curve's tension misses the multiplier (or, when nothing misses, at the point with the largest
 //! difference relative to its estimate, so that this path always runs), the point is relaxed again with the sweep's
-//! settings (it is deterministic: the same state, checked on its energy to the last digit) and its tension is taken
+//! settings (it is deterministic: the same state, checked on its energy to 10⁻⁹ relative) and its tension is taken
 //! along its own branch ([`minimize::Relaxation::fluid_tension_along_branch`]: re-converged energies at
 //! A_f (1 ± h), (1 ± 2h) with V and A_s held). That is the Legendre transform of the state itself; it is compared
 //! with the state's multiplier within its truncation plus the multiplier's discretisation error |ν_f − ν_c|.
@@ -31,6 +31,11 @@ use super::{
     Options,
 };
 use crate::{error::XtaskError, output::Csv, report::Report};
+
+/// Largest relative energy change for a point relaxed again to count as the sweep's state: far below the 10⁻⁵ that
+/// separates distinct minima from different paths on one mesh (measured), far above the last-digit changes a
+/// different summation order gives (the full sweep's 12 misses reproduced exactly).
+const SAME_STATE: f64 = 1e-9;
 
 /// Relative fluid-area step of the branch tension (v̄ changes by 1.5 h: far inside the grid's spacing and the
 /// distance to v̄ = 1 of the most inflated point, 10⁻³).
@@ -64,7 +69,8 @@ impl CurvePoint {
 
 /// The tension of one re-relaxed point along its branch.
 struct BranchPoint {
-    reproduced: bool,
+    /// |E_again − E_sweep| / E_sweep.
+    energy_change: f64,
     tension: f64,
     estimate: f64,
     multiplier_resolved: f64,
@@ -180,7 +186,7 @@ fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint,
         .fluid_tension_along_branch(&protocol.settings, BRANCH_STEP)
         .map_err(|e| format!("branch tension: {e}"))?;
     Ok(BranchPoint {
-        reproduced: r.report.energy_over_8pi_b == c.energy,
+        energy_change: (r.report.energy_over_8pi_b - c.energy).abs() / c.energy.abs(),
         tension: t.tension,
         estimate: t.error_estimate,
         multiplier_resolved: t.multiplier,
@@ -317,7 +323,7 @@ fn branch_section(
     let _ = write!(
         table,
         "\n### Along each state's own branch\n\n{}: each relaxed again with the sweep's settings (`reproduced`: the \
-         same energy to the last digit) and its tension taken along its branch, −∂E/∂A_f from re-converged minima at \
+         same energy to 10⁻⁹ relative, with the change) and its tension taken along its branch, −∂E/∂A_f from re-converged minima at \
          A_f (1 ± h), (1 ± 2h), h = {BRANCH_STEP:e}, with V and A_s held, Richardson-extrapolated \
          (`Relaxation::fluid_tension_along_branch`). It agrees when |branch − ν₁| is within the branch estimate plus \
          |ν₁(fine) − ν₁(coarse)|. `ν re-converged`: the multiplier of the same state re-converged in the \
@@ -335,7 +341,8 @@ fn branch_section(
     for (c, r) in chosen.iter().zip(&results) {
         match r {
             Ok(b) => {
-                let ok = b.reproduced
+                let reproduced = b.energy_change <= SAME_STATE;
+                let ok = reproduced
                     && (b.tension - c.multiplier).abs()
                         <= b.estimate + (c.multiplier - c.coarse).abs();
                 agree += usize::from(ok);
@@ -354,7 +361,11 @@ fn branch_section(
                     b.estimate,
                     b.state_multiplier,
                     b.multiplier_resolved,
-                    if b.reproduced { "yes" } else { "no" },
+                    if reproduced {
+                        format!("yes ({:.0e})", b.energy_change)
+                    } else {
+                        format!("no ({:.0e})", b.energy_change)
+                    },
                     if ok { "yes" } else { "no" },
                     b.seconds
                 );
