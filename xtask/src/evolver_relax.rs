@@ -23,8 +23,10 @@
 //! more warnings; plain `g 5` per stage left the solid's in-plane strain unrelaxed (`hessian_seek`
 //! moves vertices along the normals only) and the energy rose with Y to 1.42 at α = 2.1, where
 //! `conj_grad on` with `g 20` reaches 1.059 with a 2·10⁻¹⁰ step in 23 s. Each Evolver run has a
-//! wall-clock budget; a run that exceeds it, produces non-finite numbers or whose energy explodes is
-//! recorded as a blow-up, never as a number.
+//! CPU-time budget (its own user + system time, so that other jobs on the machine do not cut it short;
+//! measured: a 60 s wall-clock budget timed out on the smoke point while two sweeps shared the 2 cores);
+//! a run that exceeds it, produces non-finite numbers or whose energy explodes is recorded as a
+//! timeout or a blow-up, never as a number.
 //!
 //! The datafile (`mesh::io::write_fe`), the command script and Evolver's full output of every point
 //! are kept in `DIR/minimizer_vs_evolver/<point>/` for inspection and re-runs.
@@ -232,7 +234,8 @@ pub struct EvolverProtocol {
     pub final_newton: usize,
     /// Convergence: full Newton step below this; 10⁻⁹ (the paper's criterion).
     pub step_tolerance: f64,
-    /// Wall-clock budget of one Evolver run; 300 s.
+    /// CPU-time budget of one Evolver run (user + system time of the process); 300 s. A wall-clock
+    /// cap of ten times as much guards against a process that hangs without computing.
     pub timeout: Duration,
 }
 
@@ -470,7 +473,7 @@ pub enum EvolverStatus {
     Budget,
     /// The energy became non-finite or exploded (> 10⁷), or the run printed no final line.
     BlewUp(String),
-    /// Exceeded the wall-clock budget and was stopped.
+    /// Exceeded the CPU-time budget (seconds of CPU time) and was stopped.
     Timeout(f64),
     /// Surface Evolver could not be started.
     Failed(String),
@@ -482,7 +485,7 @@ impl EvolverStatus {
             Self::Converged => "converged".into(),
             Self::Budget => "budget".into(),
             Self::BlewUp(why) => format!("blew up: {why}"),
-            Self::Timeout(s) => format!("timeout after {s:.0} s"),
+            Self::Timeout(s) => format!("timeout after {s:.0} s of CPU time"),
             Self::Failed(why) => format!("failed: {why}"),
         }
     }
@@ -532,8 +535,8 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-/// Runs `exe` on `fe` with `cmd` (files in `dir`), at most `timeout` of wall time, and parses the
-/// output (kept in `dir/evolver.log`).
+/// Runs `exe` on `fe` with `cmd` (files in `dir`), at most `timeout` of its CPU time (and ten times
+/// that of wall time), and parses the output (kept in `dir/evolver.log`).
 pub fn run_evolver(
     exe: &Path,
     dir: &Path,
@@ -573,7 +576,7 @@ pub fn run_evolver(
             ))))
         }
     };
-    let mut timed_out = false;
+    let mut timed_out = None;
     let mut printed = 0usize;
     loop {
         match child.try_wait() {
@@ -581,11 +584,13 @@ pub fn run_evolver(
             Ok(None) => {}
             Err(e) => return Err(io(exe, e)),
         }
-        if t0.elapsed() > timeout {
+        // Without /proc (not Linux) the budget falls back to wall time.
+        let cpu = process_cpu_seconds(child.id()).unwrap_or_else(|| t0.elapsed().as_secs_f64());
+        if cpu > timeout.as_secs_f64() || t0.elapsed() > 10 * timeout {
             // Our own child, by its handle.
             let _ = child.kill();
             let _ = child.wait();
-            timed_out = true;
+            timed_out = Some(cpu);
             break;
         }
         std::thread::sleep(Duration::from_millis(250));
@@ -599,10 +604,22 @@ pub fn run_evolver(
     echo_stages(&log, printed);
     let mut run = parse_output(&text, targets, step_tolerance);
     run.seconds = seconds;
-    if timed_out {
-        run.status = EvolverStatus::Timeout(seconds);
+    if let Some(cpu) = timed_out {
+        run.status = EvolverStatus::Timeout(cpu);
     }
     Ok(run)
+}
+
+/// User + system CPU seconds of a running process from `/proc/PID/stat` (fields 14 and 15, in the
+/// kernel's USER_HZ = 100 ticks per second on Linux); `None` where that file does not exist.
+fn process_cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) is in parentheses and may contain spaces: count from after it.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |k: usize| fields.get(k)?.parse::<f64>().ok();
+    // After ')': state is field 3, so utime (14) and stime (15) are at offsets 11 and 12.
+    Some((ticks(11)? + ticks(12)?) / 100.0)
 }
 
 /// Prints the `STAGE` lines of the log after the first `already` ones to stderr; returns the count.
@@ -1862,6 +1879,25 @@ CONSTRAINTS 1.0 11.0000000011 4.0\nCLOCK 2.5\nWARNING 1825: Hessian not positive
     }
 
     #[test]
+    fn cpu_seconds_of_a_running_process_grow_with_its_work() {
+        // This test process: its CPU time grows while it computes (one 10 ms tick at least; the wall-clock
+        // cap only stops a broken reader from spinning forever).
+        let me = std::process::id();
+        let before = process_cpu_seconds(me).expect("Linux /proc");
+        let t = Instant::now();
+        let (mut x, mut after) = (0.0f64, before);
+        while after <= before && t.elapsed() < Duration::from_secs(60) {
+            for _ in 0..100_000 {
+                x = (x + 1.0).sqrt();
+            }
+            after = process_cpu_seconds(me).unwrap();
+        }
+        assert!(x > 1.0);
+        assert!(after > before, "{before} -> {after}");
+        assert!(process_cpu_seconds(u32::MAX).is_none());
+    }
+
+    #[test]
     fn evolver_output_over_budget_or_blown_up_is_not_a_number() {
         let budget = parse_output("FINAL 2.6e1 1e-5 0.5 120 120 0\n", TARGETS, 1e-9);
         assert_eq!(budget.status, EvolverStatus::Budget);
@@ -2101,7 +2137,9 @@ FINAL 2.5e1 5e-10 1.0 1 1 0\n";
         let csv = to_csv(&rows);
         assert!(!csv.to_lowercase().contains("nan"), "{csv}");
         let md = to_markdown(&rows, &EvolverProtocol::default(), PointSet::Quick);
-        assert!(md.contains("timeout after 300 s") && md.contains("failed: no convergence"));
+        assert!(
+            md.contains("timeout after 300 s of CPU time") && md.contains("failed: no convergence")
+        );
         assert!(!md.to_lowercase().contains("nan"), "{md}");
     }
 }
