@@ -699,7 +699,12 @@ impl Relaxation {
                     iterations += out.iterations;
                     energies[k] = out.state.energy;
                     if f == 0.0 {
-                        multiplier_resolved = out.state.multipliers[k_fluid];
+                        multiplier_resolved = out
+                            .state
+                            .multipliers
+                            .get(k_fluid)
+                            .copied()
+                            .unwrap_or(f64::NAN);
                     }
                 });
             if result.is_err() {
@@ -708,6 +713,13 @@ impl Relaxation {
         }
         self.problem.set_fluid_area_at_fixed_volume(a0)?;
         result?;
+        if !multiplier_resolved.is_finite() {
+            return Err(MinimizeError::InvalidInput {
+                field: "re-converged multipliers",
+                value: multiplier_resolved.to_string(),
+                expected: "a finite fluid-area multiplier",
+            });
+        }
         let d1 = (energies[3] - energies[1]) / (2.0 * relative_step * a0);
         let d2 = (energies[4] - energies[0]) / (4.0 * relative_step * a0);
         // The minima are converged to a 10⁻⁹ step, far below the energies' rounding.

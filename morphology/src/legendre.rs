@@ -123,7 +123,8 @@ pub struct FirstLawResidual {
     pub residual: f64,
     /// (h³/12)|y'''| with y''' the second divided difference of y' over the three-sample
     /// stencils that contain the interval (the smaller of the two where there are two:
-    /// an interval next to a jump inflates only one of them).
+    /// an interval next to a jump inflates only one of them), plus the rounding of y
+    /// (4 ε max |y|), so that it is positive for any nonzero energies.
     pub truncation: f64,
 }
 
@@ -184,9 +185,11 @@ pub fn first_law_residuals(x: &[f64], y: &[f64], dy: &[f64]) -> Result<Vec<First
                 (Some(a), None) | (None, Some(a)) => a,
                 (None, None) => 0.0,
             };
+            // The energies' own rounding bounds how small a residual can be measured.
+            let rounding = 4.0 * f64::EPSILON * y[i].abs().max(y[i + 1].abs());
             FirstLawResidual {
                 residual: y[i + 1] - y[i] - h * (dy[i] + dy[i + 1]) / 2.0,
-                truncation: h * h * h / 12.0 * y3,
+                truncation: h * h * h / 12.0 * y3 + rounding,
             }
         })
         .collect())
