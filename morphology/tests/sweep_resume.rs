@@ -262,7 +262,16 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     let third = run(&pts, &file, &retry, solver, |_| {}).unwrap();
     assert_eq!(third.counts(), (0, 4, 2));
     assert_eq!(calls.load(Ordering::SeqCst), 8, "retried both");
-    assert_eq!(std::fs::read_to_string(&failures).unwrap(), recorded);
+    // The same records, header first; the two chains run in parallel, so their order may differ.
+    let sorted = |text: &str| {
+        let mut l: Vec<String> = text.lines().map(str::to_string).collect();
+        l[1..].sort();
+        l
+    };
+    assert_eq!(
+        sorted(&std::fs::read_to_string(&failures).unwrap()),
+        sorted(&recorded)
+    );
     std::fs::write(&failures, format!("{recorded}1,0.02,0.9")).unwrap();
     let ok = |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), String> {
         Ok((vec![p.reduced_volume, 0.0], ()))
