@@ -671,21 +671,17 @@ impl Relaxation {
         }
         let start = Instant::now();
         let a0 = self.problem.fluid_area_target();
-        let multiplier = self
-            .outcome
-            .state
-            .multipliers
-            .get(self.problem.fluid_area_index())
-            .copied()
-            .ok_or(MinimizeError::InvalidInput {
+        let k_fluid = self.problem.fluid_area_index();
+        let multiplier = self.outcome.state.multipliers.get(k_fluid).copied().ok_or(
+            MinimizeError::InvalidInput {
                 field: "outcome.state.multipliers",
                 value: format!("{} multipliers", self.outcome.state.multipliers.len()),
                 expected: "one per constraint of the problem",
-            })?;
+            },
+        )?;
         let mut settings = settings.clone();
         settings.saddle_check = false;
         let mut solver = Minimizer::new(&self.problem.problem, settings)?;
-        let k_fluid = self.problem.fluid_area_index();
         let mut energies = [0.0; 5];
         let mut multiplier_resolved = f64::NAN;
         let mut iterations = 0;

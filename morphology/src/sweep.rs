@@ -181,20 +181,10 @@ pub fn open_results(path: &Path, value_columns: &[String]) -> Result<HashSet<Str
         return Ok(HashSet::new());
     }
     let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
-    if !text.ends_with('\n') {
-        // A torn last line from an interrupted write: drop it.
-        let keep = text.rfind('\n').map_or(0, |i| i + 1);
-        let f = OpenOptions::new()
-            .write(true)
-            .open(path)
-            .map_err(|e| err(format!("cannot repair: {e}")))?;
-        f.set_len(keep as u64)
-            .and_then(|_| f.sync_all())
-            .map_err(|e| err(format!("cannot repair: {e}")))?;
+    let keep = cut_torn_line(path, &text)?;
+    if keep < text.len() {
         if keep == 0 {
-            drop(f);
             std::fs::remove_file(path).map_err(|e| err(format!("cannot repair: {e}")))?;
-            return open_results(path, value_columns);
         }
         return open_results(path, value_columns);
     }
@@ -288,14 +278,7 @@ fn open_failures(path: &Path) -> Result<std::fs::File> {
     } else {
         String::new()
     };
-    let keep = text.rfind('\n').map_or(0, |i| i + 1);
-    if keep < text.len() {
-        OpenOptions::new()
-            .write(true)
-            .open(path)
-            .and_then(|f| f.set_len(keep as u64))
-            .map_err(|e| err(format!("cannot repair: {e}")))?;
-    }
+    let keep = cut_torn_line(path, &text)?;
     let mut f = OpenOptions::new()
         .create(true)
         .append(true)
@@ -307,6 +290,23 @@ fn open_failures(path: &Path) -> Result<std::fs::File> {
             .map_err(|e| err(format!("cannot write the header: {e}")))?;
     }
     Ok(f)
+}
+
+/// Cuts a torn last line (an interrupted write: text after the last newline) off the file whose contents are
+/// `text`, flushed to disk; returns the length kept (`text.len()` when nothing was torn).
+fn cut_torn_line(path: &Path, text: &str) -> Result<usize> {
+    let keep = text.rfind('\n').map_or(0, |i| i + 1);
+    if keep < text.len() {
+        OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|f| f.set_len(keep as u64).and_then(|_| f.sync_all()))
+            .map_err(|e| MorphologyError::ResultsFile {
+                path: path.display().to_string(),
+                message: format!("cannot repair: {e}"),
+            })?;
+    }
+    Ok(keep)
 }
 
 fn header_line(value_columns: &[String]) -> String {
@@ -500,10 +500,10 @@ fn record_failure(
     message: &str,
 ) -> Result<()> {
     let mut guard = file.lock().unwrap_or_else(|e| e.into_inner());
-    if guard.is_none() {
-        *guard = Some(open_failures(path)?);
-    }
-    let f = guard.as_mut().expect("opened above");
+    let f = match guard.as_mut() {
+        Some(f) => f,
+        None => guard.insert(open_failures(path)?),
+    };
     let one_line: String = message
         .chars()
         .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })

@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 use super::{
     morphology_figures::{
-        curve, find, pass, point_protocol, PointSettings, SweepData, POISSON_RATIO,
+        curve, find, pass, point_protocol, relax_protocol, PointSettings, SweepData, POISSON_RATIO,
     },
     Options,
 };
@@ -181,8 +181,7 @@ fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint,
         facets: c.facets,
     };
     let protocol = point_protocol(&point, c.facets, settings)?;
-    let mut r = minimize::relax_composite(&protocol, &mut |_| {})
-        .map_err(|e| format!("{} target facets: {e}", c.facets))?;
+    let mut r = relax_protocol(&protocol, c.facets)?;
     let t = r
         .fluid_tension_along_branch(&protocol.settings, BRANCH_STEP)
         .map_err(|e| format!("branch tension: {e}"))?;

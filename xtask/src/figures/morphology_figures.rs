@@ -157,13 +157,16 @@ pub(crate) fn value_columns() -> Vec<String> {
 /// so a smaller target alone hardly coarsens it (measured: targets 200 and 400 give 3264 and 3360 facets). The
 /// coarse level therefore also scales the outline edge by the same factor as the background edge,
 /// h0_c = h0_f √(N_f/N_c), so that every edge length grows by √(N_f/N_c) and h ∝ N^{-1/2} holds.
-pub(super) fn relax(
-    p: &SweepPoint,
+fn relax(p: &SweepPoint, facets: usize, s: &PointSettings) -> Result<minimize::Relaxation, String> {
+    relax_protocol(&point_protocol(p, facets, s)?, facets)
+}
+
+/// Runs a protocol of [`point_protocol`] at `facets` target facets, its error naming the resolution.
+pub(super) fn relax_protocol(
+    protocol: &Protocol,
     facets: usize,
-    s: &PointSettings,
 ) -> Result<minimize::Relaxation, String> {
-    let protocol = point_protocol(p, facets, s)?;
-    relax_composite(&protocol, &mut |_| {}).map_err(|e| format!("{facets} target facets: {e}"))
+    relax_composite(protocol, &mut |_| {}).map_err(|e| format!("{facets} target facets: {e}"))
 }
 
 /// The protocol of [`relax`] (mesh spec, t/R, ν, v̄; sequential factorisations).
