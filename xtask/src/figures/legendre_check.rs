@@ -389,9 +389,11 @@ fn branch_section(
         .filter(|c| c.within())
         .map(|c| c.first_law.0)
         .collect();
+    // "none" rather than NaN when every point misses.
     let median = |mut x: Vec<f64>| {
         x.sort_by(f64::total_cmp);
-        x.get(x.len() / 2).copied().unwrap_or(f64::NAN)
+        x.get(x.len() / 2)
+            .map_or("none".to_string(), |m| format!("{m:.1}"))
     };
     let _ = write!(
         table,
@@ -401,10 +403,10 @@ fn branch_section(
             String::new()
         } else {
             format!(
-                " First-law ratios of the {} misses' stencils: {lo:.1} to {hi:.1} (median {:.1}); of the points \
-                 that agree along the curve: median {:.1}.",
+                " First-law ratios of the {} misses' stencils: {lo:.1} to {hi:.1} (median {}); of the points \
+                 that agree along the curve: median {}.",
                 misses.len(),
-                median(ratios.clone()),
+                median(ratios),
                 median(others)
             )
         }
