@@ -228,7 +228,54 @@ impl HessianPattern {
             values,
             scale,
             offset: 0,
+            weights: None,
         })
+    }
+
+    /// A sink like [`sink`](Self::sink) whose element `e` is added `weights[e]` times (one weight
+    /// per element of functional `group`, in [`Functional::stencils`] order). Functionals skip the
+    /// elements of weight 0 ([`HessianSink::wants`]). With the orbit sizes of a symmetry on one
+    /// element per orbit and 0 elsewhere, this assembles a Hessian that equals the whole one on
+    /// the symmetric subspace at a fraction of the cost.
+    ///
+    /// ```
+    /// use elastic::{FacetArea, Functional, HessianPattern};
+    /// let facets = vec![[0, 1, 2], [0, 2, 3]];
+    /// let area = FacetArea::new("area", 4, &facets).unwrap();
+    /// let pattern = HessianPattern::new(4, &[&area]).unwrap();
+    /// let x = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0];
+    /// let (mut whole, mut second) = (pattern.zeros(), pattern.zeros());
+    /// area.add_hessian(&x, &mut pattern.sink(0, 1.0, &mut whole).unwrap()).unwrap();
+    /// let mut sink = pattern.weighted_sink(0, 1.0, &[0.0, 2.0], &mut second).unwrap();
+    /// assert!(!sink.wants(0) && sink.wants(1));
+    /// area.add_hessian(&x, &mut sink).unwrap();
+    /// assert!(pattern.weighted_sink(0, 1.0, &[1.0], &mut second).is_err()); // one weight per facet
+    /// ```
+    pub fn weighted_sink<'a>(
+        &'a self,
+        group: usize,
+        scale: f64,
+        weights: &'a [f64],
+        values: &'a mut [f64],
+    ) -> Result<HessianSink<'a>> {
+        let mut sink = self.sink(group, scale, values)?;
+        let elements = sink.group.dim.len();
+        if weights.len() != elements {
+            return Err(ElasticError::Length {
+                name: "element weights",
+                len: weights.len(),
+                expected: elements,
+            });
+        }
+        if let Some(bad) = weights.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+            return Err(ElasticError::Parameter {
+                name: "element weight",
+                value: *bad,
+                valid: "finite and >= 0",
+            });
+        }
+        sink.weights = Some(weights);
+        Ok(sink)
     }
 
     /// `y = H x` for the symmetric matrix whose upper triangle is `values`.
@@ -266,22 +313,36 @@ pub struct HessianSink<'a> {
     values: &'a mut [f64],
     scale: f64,
     offset: usize,
+    weights: Option<&'a [f64]>,
 }
 
 impl HessianSink<'_> {
+    /// Whether element `element` (counted within the functional) contributes: false only for an
+    /// element of weight 0 in a [`HessianPattern::weighted_sink`], whose Hessian need not be
+    /// computed.
+    #[inline]
+    pub fn wants(&self, element: usize) -> bool {
+        self.weights.is_none_or(|w| w[element + self.offset] != 0.0)
+    }
+
     /// Add `scale × local` for element `element` (counted within the functional). `local` is the
     /// element's dense symmetric Hessian, `d × d` with `d = 3 × (number of stencil vertices)`,
     /// stored column-major; only its upper triangle is read.
     #[inline]
     pub fn add(&mut self, element: usize, local: &[f64]) {
         let e = element + self.offset;
+        let scale = match self.weights {
+            Some(w) if w[e] == 0.0 => return,
+            Some(w) => self.scale * w[e],
+            None => self.scale,
+        };
         let d = self.group.dim[e] as usize;
         let slots = &self.group.slots[self.group.ptr[e]..self.group.ptr[e + 1]];
         let mut k = 0;
         for c in 0..d {
             let col = &local[c * d..c * d + c + 1];
             for &l in col {
-                self.values[slots[k] as usize] += self.scale * l;
+                self.values[slots[k] as usize] += scale * l;
                 k += 1;
             }
         }

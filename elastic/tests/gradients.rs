@@ -189,3 +189,67 @@ fn degenerate_facet_is_an_error_not_a_nan() {
         .unwrap_err();
     assert!(err.to_string().contains("fluid_area"), "{err}");
 }
+
+#[test]
+fn weighted_element_hessians_add_up_to_the_whole_one() {
+    // HessianSink::wants / weighted_sink (symmetry-reduced assembly): complementary 0/1 element
+    // weights split the Hessian into two parts that add up to it, and weight 2 doubles an
+    // element, on the parallel and the sequential bending paths and for the Model's terms.
+    let s = mesh::geodesic_sphere(16).unwrap();
+    let x = perturbed(&flat(&s), 0.01, 11);
+    let (m, xm) = model(1e4, 0.3, StarKind::StarPerp);
+    let par = BendingEnergy::new(StarKind::StarPerp, 1.0, s.n_vertices(), s.triangles()).unwrap();
+    let seq = BendingEnergy::new(StarKind::StarPerp, 1.0, s.n_vertices(), s.triangles())
+        .unwrap()
+        .with_parallel(false);
+    let cases: [(&dyn Functional, &[f64]); 5] = [
+        (&par, &x),
+        (&seq, &x),
+        (&m.energy, &xm),
+        (&m.volume, &xm),
+        (&m.solid_area, &xm),
+    ];
+    for (f, x) in cases {
+        let pattern = elastic::HessianPattern::new(f.n_vertices(), &[f]).unwrap();
+        let mut stencils = elastic::Stencils::new();
+        f.stencils(&mut stencils);
+        let n = stencils.len();
+        let a: Vec<f64> = (0..n).map(|e| ((e * 7 + 3) % 5 < 2) as u8 as f64).collect();
+        let b: Vec<f64> = a.iter().map(|w| 1.0 - w).collect();
+        let doubled: Vec<f64> = a.iter().map(|w| 2.0 * w).collect();
+        let mut whole = pattern.zeros();
+        f.add_hessian(x, &mut pattern.sink(0, 1.0, &mut whole).unwrap())
+            .unwrap();
+        let part = |w: &[f64]| {
+            let mut h = pattern.zeros();
+            let mut sink = pattern.weighted_sink(0, 1.0, w, &mut h).unwrap();
+            f.add_hessian(x, &mut sink).unwrap();
+            h
+        };
+        let (ha, hb, h2) = (part(&a), part(&b), part(&doubled));
+        let scale = whole.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for k in 0..whole.len() {
+            assert!(
+                (ha[k] + hb[k] - whole[k]).abs() <= 1e-13 * scale,
+                "{}: entry {k}",
+                f.name()
+            );
+            assert!(
+                (h2[k] - 2.0 * ha[k]).abs() <= 1e-13 * scale,
+                "{}: entry {k}",
+                f.name()
+            );
+        }
+        assert!(ha.iter().any(|v| *v != 0.0) && hb.iter().any(|v| *v != 0.0));
+    }
+    // One weight per element, finite and non-negative.
+    let pattern = elastic::HessianPattern::new(s.n_vertices(), &[&par]).unwrap();
+    let mut h = pattern.zeros();
+    assert!(pattern.weighted_sink(0, 1.0, &[1.0], &mut h).is_err());
+    let n = s.n_vertices() + s.n_facets();
+    let mut w = vec![1.0; n];
+    w[3] = -1.0;
+    assert!(pattern.weighted_sink(0, 1.0, &w, &mut h).is_err());
+    w[3] = f64::NAN;
+    assert!(pattern.weighted_sink(0, 1.0, &w, &mut h).is_err());
+}

@@ -30,6 +30,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if std::env::var("BOUNDARY_LAYER").is_ok() {
         spec = spec.with_boundary_layer(get(5, 1e-3)?);
     }
+    // OUTLINE_EDGE=h0: the outline edge length (compare-minimizer's timing row uses 0.08 at 1000 facets).
+    if let Some(h) = std::env::var("OUTLINE_EDGE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        spec.outline_edge = Some(h);
+    }
     let mut protocol = Protocol::new(spec, t_over_r, 0.4, reduced_volume);
     // Knobs: AVERAGING (fraction, default 0.5), FLAT_TOP=1 (start from the SI mesh as
     // generated), Y0 (Young modulus of the volume ramp), YOUNG_FACTOR (below).
@@ -42,6 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(y) = std::env::var("Y0").ok().and_then(|s| s.parse().ok()) {
         protocol.initial_young_modulus = y;
     }
+    // MAX_ITERATIONS: iteration budget of the final run and the full-space polish.
+    if let Some(n) = std::env::var("MAX_ITERATIONS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        protocol.settings.max_iterations = n;
+    }
     // YOUNG_FACTOR: largest stiffness growth per stage (default √10).
     if let Some(f) = std::env::var("YOUNG_FACTOR")
         .ok()
@@ -49,13 +63,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     {
         protocol.young_factor = f;
     }
-    let mut print = |p: Progress| match p {
+    let mut print = |p: Progress| {
+        match p {
         Progress::Stage(s) => println!(
             "{:?}: converged {} iterations {} {:.2}s E/8πB {:.8}",
             s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
         ),
         Progress::Iteration(stage, r) if verbose => println!(
-            "  {stage:?} {:4} E {:.10} N {:.2e} a {:.2e} g {:.2e} sh {:.2e} cg {} neg {} {:?}",
+            "  {stage:?} {:4} E {:.10} N {:.2e} a {:.2e} g {:.2e} sh {:.2e} cg {} neg {} {:?} t {:.3}s",
             r.iteration,
             r.energy / (8.0 * std::f64::consts::PI),
             r.newton_step,
@@ -64,9 +79,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.shift,
             r.cg_iterations,
             r.negative_curvature,
-            r.kind
+            r.kind,
+            r.seconds
         ),
         Progress::Iteration(..) => {}
+    }
     };
     let r = relax_composite(&protocol, &mut print).and_then(|mut r| {
         let t = get(6, 0.0).unwrap_or(0.0);

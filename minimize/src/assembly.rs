@@ -37,6 +37,10 @@ pub(crate) struct Assembly {
     pub(crate) pattern: SymmetricPattern,
     term_maps: Vec<Vec<usize>>,
     constraint_maps: Vec<Vec<usize>>,
+    /// Orbit weights of each term's and constraint's Hessian elements under the step
+    /// frames' symmetry (`None`: all elements assembled).
+    term_weights: Vec<Option<Vec<f64>>>,
+    constraint_weights: Vec<Option<Vec<f64>>>,
     scratch_hessian: Vec<f64>,
     scratch_gradient: Vec<f64>,
     pub(crate) metric: Vec<f64>,
@@ -115,6 +119,22 @@ impl Assembly {
             })
             .collect();
         let constraint_maps = maps.split_off(problem.terms().len());
+        let images = problem.step_frames().and_then(|f| f.symmetry_images());
+        let weights_of = |f: &dyn crate::SmoothFunction| {
+            images
+                .as_ref()
+                .and_then(|im| orbit_weights(&f.hessian_elements()?, im))
+        };
+        let term_weights = problem
+            .terms()
+            .iter()
+            .map(|t| weights_of(t.function.as_ref()))
+            .collect();
+        let constraint_weights = problem
+            .constraints()
+            .iter()
+            .map(|c| weights_of(c.function.as_ref()))
+            .collect();
         let metric: Vec<f64> = free.iter().map(|&i| problem.metric()[i]).collect();
         let (pattern, metric, frames) = match problem.step_frames() {
             None => (pattern, metric, None),
@@ -131,6 +151,8 @@ impl Assembly {
             pattern,
             term_maps: maps,
             constraint_maps,
+            term_weights,
+            constraint_weights,
             scratch_hessian: vec![0.0; max_len],
             scratch_gradient: vec![0.0; dim],
             metric,
@@ -272,21 +294,24 @@ impl Assembly {
             .terms()
             .iter()
             .map(|t| (t.weight, &t.function))
-            .zip(&self.term_maps)
+            .zip(self.term_maps.iter().zip(&self.term_weights))
             .chain(
                 problem
                     .constraints()
                     .iter()
                     .zip(nu)
                     .map(|(c, &n)| (n, &c.function))
-                    .zip(&self.constraint_maps),
+                    .zip(self.constraint_maps.iter().zip(&self.constraint_weights)),
             );
-        for ((w, f), map) in weighted {
+        for ((w, f), (map, orbit)) in weighted {
             if w == 0.0 || map.is_empty() {
                 continue;
             }
             let h = &mut self.scratch_hessian[..map.len()];
-            f.hessian_values(x, h);
+            match orbit {
+                Some(weights) => f.weighted_hessian_values(x, weights, h),
+                None => f.hessian_values(x, h),
+            }
             for (&slot, &v) in map.iter().zip(h.iter()) {
                 if slot != DROPPED {
                     target[slot] += w * v;
@@ -298,6 +323,60 @@ impl Assembly {
         }
         self.frames = frames;
     }
+}
+
+/// One element per orbit of the symmetry `images` (`images[g][v]`: the image of vertex v
+/// under group element g ≠ identity) carries the orbit's size as its weight, the others 0.
+/// The representative is the orbit's lowest element index. `None` if some element's image is
+/// not an element, or two elements have the same vertex set (then the orbits are not
+/// determined by the vertex sets and everything is assembled).
+///
+/// At a symmetric x with symmetric step frames T, Tᵀ H\_{ge} T = Tᵀ H\_e T for every element
+/// e and group element g, so Σ\_e w\_e Tᵀ H\_e T is the reduced Hessian Tᵀ H T.
+pub(crate) fn orbit_weights(elements: &[Vec<u32>], images: &[Vec<u32>]) -> Option<Vec<f64>> {
+    use std::collections::HashMap;
+    let key = |vs: &mut Vec<u32>| {
+        vs.sort_unstable();
+        vs.clone()
+    };
+    let mut index: HashMap<Vec<u32>, usize> = HashMap::with_capacity(elements.len());
+    for (e, vs) in elements.iter().enumerate() {
+        if index.insert(key(&mut vs.clone()), e).is_some() {
+            return None;
+        }
+    }
+    let mut weights = vec![f64::NAN; elements.len()];
+    let mut members = Vec::with_capacity(images.len() + 1);
+    for e in 0..elements.len() {
+        if !weights[e].is_nan() {
+            continue;
+        }
+        members.clear();
+        members.push(e);
+        for g in images {
+            let mut image: Vec<u32> = elements[e]
+                .iter()
+                .map(|&v| g.get(v as usize).copied())
+                .collect::<Option<_>>()?;
+            let m = *index.get(&key(&mut image))?;
+            if !members.contains(&m) {
+                members.push(m);
+            }
+        }
+        let representative = *members.iter().min().expect("e is a member");
+        for &m in &members {
+            if !weights[m].is_nan() {
+                // An element in two different orbits: not a group action.
+                return None;
+            }
+            weights[m] = if m == representative {
+                members.len() as f64
+            } else {
+                0.0
+            };
+        }
+    }
+    Some(weights)
 }
 
 impl FrameMap {
@@ -434,6 +513,11 @@ impl FrameMap {
         for c in 0..cp.len() - 1 {
             for &r in &ri[cp[c]..cp[c + 1]] {
                 let h = self.full_values[e];
+                if h == 0.0 {
+                    // Most entries are zero when only one element per orbit is assembled.
+                    e += 1;
+                    continue;
+                }
                 let (u, a, w, b) = (r / 3, r % 3, c / 3, c % 3);
                 if u == w {
                     let blk = &mut self.blocks[u];
@@ -474,5 +558,86 @@ impl FrameMap {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vesicle::{StepMode, VesicleProblem};
+
+    #[test]
+    fn orbit_weights_count_every_element_once() {
+        // A square's four corners under x -> -x (0<->1, 2<->3): the edges {0,1} and {2,3} are
+        // their own images, {0,2} and {1,3} form one orbit.
+        let images = vec![vec![1, 0, 3, 2]];
+        let elements = vec![vec![0, 1], vec![0, 2], vec![1, 3], vec![2, 3]];
+        let w = orbit_weights(&elements, &images).unwrap();
+        assert_eq!(w, vec![1.0, 2.0, 0.0, 1.0]);
+        // An element whose image is not an element: no weights (assemble everything).
+        assert!(orbit_weights(&[vec![0, 2]], &images).is_none());
+        // Two elements with the same vertex set: orbits are not determined.
+        assert!(orbit_weights(&[vec![0, 1], vec![1, 0]], &images).is_none());
+    }
+
+    #[test]
+    fn one_element_per_orbit_gives_the_whole_reduced_hessian() {
+        // Mirror-reduced composite vesicle (issue 6 item 6) at a symmetric, non-trivial state:
+        // the reduced Lagrangian Hessian assembled from one element per orbit (weighted by the
+        // orbit's size) equals the one assembled from every element.
+        let spec = mesh::CompositeSpec::new(2.1, 0.08, 600);
+        let m = mesh::composite_vesicle(&spec).unwrap();
+        let mut surface = m.surface.clone();
+        surface
+            .set_positions(&crate::embedding::two_cap_embedding(&m, 0.97))
+            .unwrap();
+        let params = elastic::Parameters {
+            young_modulus: 1e5,
+            ..elastic::Parameters::default()
+        };
+        let v = VesicleProblem::with_step_mode(
+            &surface,
+            &m.reference_positions,
+            &params,
+            0.97,
+            StepMode::NormalFluidMirrored,
+        )
+        .unwrap();
+        let problem = &v.problem;
+        let x = v.initial_coordinates();
+        let mut weighted = Assembly::new(problem).unwrap();
+        // Bending, strain, solid area, fluid area and volume are all reduced to about a quarter.
+        let reduced: Vec<f64> = weighted
+            .term_weights
+            .iter()
+            .chain(&weighted.constraint_weights)
+            .flatten()
+            .map(|w| w.iter().filter(|w| **w > 0.0).count() as f64 / w.len() as f64)
+            .collect();
+        assert_eq!(reduced.len(), 5, "weighted functions: {reduced:?}");
+        assert!(reduced.iter().all(|f| *f < 0.3), "{reduced:?}");
+        let mut whole = Assembly::new(problem).unwrap();
+        whole.term_weights.iter_mut().for_each(|w| *w = None);
+        whole.constraint_weights.iter_mut().for_each(|w| *w = None);
+        let nu: Vec<f64> = (0..problem.constraints().len())
+            .map(|k| 0.7 - 0.45 * k as f64)
+            .collect();
+        let (mut hw, mut hf) = (
+            vec![0.0; weighted.pattern.nnz()],
+            vec![0.0; whole.pattern.nnz()],
+        );
+        for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
+            a.update_frames(problem, &x);
+            a.lagrangian_hessian(problem, &x, &nu, h);
+        }
+        let scale = hf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = hw
+            .iter()
+            .zip(&hf)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            scale > 0.0 && worst <= 1e-12 * scale,
+            "{worst:e} of {scale:e}"
+        );
     }
 }

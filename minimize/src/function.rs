@@ -36,6 +36,22 @@ pub trait SmoothFunction: Send + Sync {
     fn gradient(&self, x: &[f64], g: &mut [f64]);
     /// Hessian values at `x`, one per entry of [`Self::hessian_pattern`], overwriting `h`.
     fn hessian_values(&self, x: &[f64], h: &mut [f64]);
+    /// The elements whose local Hessians [`Self::hessian_values`] sums (each a list of vertex
+    /// indices; vertex v owns coordinates 3v, 3v + 1, 3v + 2), for symmetry-reduced assembly
+    /// (see [`crate::StepFrames::symmetry_images`]). `None`, the default, for a function that is
+    /// not assembled from elements; a function that returns `Some` must also implement
+    /// [`Self::weighted_hessian_values`].
+    fn hessian_elements(&self) -> Option<Vec<Vec<u32>>> {
+        None
+    }
+    /// Hessian values like [`Self::hessian_values`], with element e (of
+    /// [`Self::hessian_elements`]) counted `weights[e]` times and not computed where the weight
+    /// is 0. The default ignores the weights, which is right only for all-one weights; it is
+    /// never called for a function whose `hessian_elements` is `None`.
+    fn weighted_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
+        let _ = weights;
+        self.hessian_values(x, h);
+    }
     /// `Err(reason)` if `x` is not an admissible configuration (for a mesh: an
     /// inverted or degenerate facet). The line search backs off from such points.
     fn check(&self, _x: &[f64]) -> Result<(), String> {

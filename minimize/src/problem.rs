@@ -71,6 +71,15 @@ pub trait StepFrames: Send + Sync {
     fn owners(&self) -> Option<Vec<u32>> {
         None
     }
+    /// The symmetry group behind [`Self::owners`], as the image of every vertex under each of
+    /// its elements other than the identity (`images[g][v]`). With it, a solver assembles the
+    /// Hessian from one element per orbit, weighted by the orbit's size: on the symmetric
+    /// subspace the reduced Hessian is the same, for a fraction of the element Hessians
+    /// (a quarter for the two mirror planes of [`crate::vesicle::MirrorFrames`]). `None` (the
+    /// default): every element is assembled.
+    fn symmetry_images(&self) -> Option<Vec<Vec<u32>>> {
+        None
+    }
 }
 
 impl std::fmt::Debug for Problem {

@@ -117,6 +117,13 @@ pub struct Protocol {
     /// mirror symmetric; a quarter of the unknowns, and no soft bending-direction
     /// mode at α = 1), [`StepMode::NormalFluid`] for the full space.
     pub step_mode: StepMode,
+    /// Iteration budget of the full-space polish, which runs when a mirror-reduced minimum
+    /// is a saddle of the full problem; default 1000. Measured on issue 6's timing row
+    /// (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the polish descends along the
+    /// soft bending-direction mode of the circular domain for 351 iterations, 1.8·10⁻⁴ below
+    /// the symmetric state, to a full-space minimum; the final run's budget of 200 stopped it
+    /// half way and kept the symmetric saddle.
+    pub polish_iterations: usize,
 }
 
 impl Protocol {
@@ -150,6 +157,7 @@ impl Protocol {
             rounds: 5,
             start: Start::TwoCaps,
             step_mode: StepMode::NormalFluidMirrored,
+            polish_iterations: 1000,
         }
     }
 
@@ -237,6 +245,13 @@ impl Protocol {
                     expected,
                 });
             }
+        }
+        if self.polish_iterations == 0 {
+            return Err(MinimizeError::InvalidInput {
+                field: "polish_iterations",
+                value: "0".into(),
+                expected: "at least 1",
+            });
         }
         Ok(())
     }
@@ -533,7 +548,11 @@ fn polish_in_full_space(
     observer: &mut dyn FnMut(Progress),
 ) -> Result<(VesicleProblem, Outcome), MinimizeError> {
     let problem = relaxed.problem.full_space(&relaxed.outcome.state.x)?;
-    let mut solver = Minimizer::new(&problem.problem, protocol.settings.clone())?;
+    let settings = Settings {
+        max_iterations: protocol.polish_iterations,
+        ..protocol.settings.clone()
+    };
+    let mut solver = Minimizer::new(&problem.problem, settings)?;
     let outcome = solver.minimize_with(&problem.problem, &relaxed.outcome.state.x, &mut |r| {
         observer(Progress::Iteration(Stage::Final, r))
     })?;

@@ -75,6 +75,8 @@ pub enum StepMode {
 #[derive(Debug, Clone)]
 pub struct MirrorSymmetry {
     owner: Vec<u32>,
+    /// Images of each vertex under x → −x, y → −y and both.
+    images: Vec<[u32; 3]>,
     signs: Vec<[f64; 2]>,
     on_x_plane: Vec<bool>,
     on_y_plane: Vec<bool>,
@@ -172,6 +174,7 @@ impl MirrorSymmetry {
         let on_y_plane = (0..n).map(|v| images[v][1] == v as u32).collect();
         Ok(Self {
             owner,
+            images,
             signs,
             on_x_plane,
             on_y_plane,
@@ -254,6 +257,14 @@ impl StepFrames for MirrorFrames {
     }
     fn owners(&self) -> Option<Vec<u32>> {
         Some(self.symmetry.owner.clone())
+    }
+    fn symmetry_images(&self) -> Option<Vec<Vec<u32>>> {
+        let images = &self.symmetry.images;
+        Some(
+            (0..3)
+                .map(|g| images.iter().map(|i| i[g]).collect())
+                .collect(),
+        )
     }
 }
 
@@ -354,6 +365,25 @@ impl SmoothFunction for ElasticFunction {
         let ok = self
             .pattern
             .sink(0, 1.0, h)
+            .and_then(|mut sink| self.inner.add_hessian(x, &mut sink));
+        if ok.is_err() {
+            h.fill(f64::NAN);
+        }
+    }
+    fn hessian_elements(&self) -> Option<Vec<Vec<u32>>> {
+        let mut stencils = elastic::Stencils::new();
+        self.inner.stencils(&mut stencils);
+        Some(
+            (0..stencils.len())
+                .map(|e| stencils.get(e).to_vec())
+                .collect(),
+        )
+    }
+    fn weighted_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
+        h.fill(0.0);
+        let ok = self
+            .pattern
+            .weighted_sink(0, 1.0, weights, h)
             .and_then(|mut sink| self.inner.add_hessian(x, &mut sink));
         if ok.is_err() {
             h.fill(f64::NAN);

@@ -86,6 +86,10 @@ fn bad_protocol_inputs_are_typed_errors() {
             "{e}"
         );
     }
+    let mut no_polish = Protocol::new(spec.clone(), 1e-3, 0.4, 0.9);
+    no_polish.polish_iterations = 0;
+    let e = relax_composite(&no_polish, &mut |_| {}).unwrap_err();
+    assert!(e.to_string().contains("polish_iterations"), "{e}");
     let bad_mesh = mesh::CompositeSpec::new(1.0, 0.08, 10);
     let e = relax_composite(&Protocol::new(bad_mesh, 1e-3, 0.4, 0.9), &mut |_| {}).unwrap_err();
     assert!(matches!(e, minimize::MinimizeError::Mesh { .. }), "{e}");

@@ -76,6 +76,9 @@ impl Functional for FacetArea {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
+            if !sink.wants(e) {
+                continue;
+            }
             let h = facet_hessians::area(&facet::gather(x, f));
             finite_block(&self.name, h.as_slice())?;
             sink.add(e, h.as_slice());
@@ -146,6 +149,9 @@ impl Functional for EnclosedVolume {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, &f) in self.facets.iter().enumerate() {
+            if !sink.wants(e) {
+                continue;
+            }
             let h = facet_hessians::volume(&facet::gather(x, f));
             finite_block("volume", h.as_slice())?;
             sink.add(e, h.as_slice());

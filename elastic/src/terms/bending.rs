@@ -396,15 +396,20 @@ impl Functional for BendingEnergy {
             s.hbuf.resize(HESSIAN_BLOCK * stride.max(81), 0.0);
             for start in (0..self.n_vertices).step_by(HESSIAN_BLOCK) {
                 let end = (start + HESSIAN_BLOCK).min(self.n_vertices);
+                let want: Vec<bool> = (start..end).map(|v| sink.wants(v)).collect();
                 let buf = &mut s.hbuf[..(end - start) * stride];
                 buf.par_chunks_mut(stride)
                     .enumerate()
+                    .filter(|(k, _)| want[*k])
                     .for_each(|(k, local)| {
                         let mut jac = [0.0; 21 * MAX_PARALLEL_STAR];
                         let mut tmp = [0.0; 21 * MAX_PARALLEL_STAR];
                         self.star_hessian(x, vs, start + k, &mut jac, &mut tmp, local);
                     });
                 for (k, local) in buf.chunks(stride).enumerate() {
+                    if !want[k] {
+                        continue;
+                    }
                     let v = start + k;
                     let d = 3 * (self.star_ptr[v + 1] - self.star_ptr[v]);
                     finite_block(self.name(), &local[..d * d])?;
@@ -413,6 +418,9 @@ impl Functional for BendingEnergy {
             }
         } else {
             for v in 0..self.n_vertices {
+                if !sink.wants(v) {
+                    continue;
+                }
                 let d = 3 * (self.star_ptr[v + 1] - self.star_ptr[v]);
                 self.star_hessian(x, vs, v, &mut s.jac, &mut s.tmp, &mut s.local);
                 finite_block(self.name(), &s.local[..d * d])?;
@@ -424,17 +432,27 @@ impl Functional for BendingEnergy {
         if parallel {
             for start in (0..self.facets.len()).step_by(HESSIAN_BLOCK) {
                 let end = (start + HESSIAN_BLOCK).min(self.facets.len());
+                let want: Vec<bool> = (start..end).map(|f| sink.wants(nv + f)).collect();
                 let buf = &mut s.hbuf[..(end - start) * 81];
-                buf.par_chunks_mut(81).enumerate().for_each(|(k, out)| {
-                    out.copy_from_slice(self.adjoint_hessian(x, vs, start + k).as_slice());
-                });
+                buf.par_chunks_mut(81)
+                    .enumerate()
+                    .filter(|(k, _)| want[*k])
+                    .for_each(|(k, out)| {
+                        out.copy_from_slice(self.adjoint_hessian(x, vs, start + k).as_slice());
+                    });
                 for (k, h) in buf.chunks(81).enumerate() {
+                    if !want[k] {
+                        continue;
+                    }
                     finite_block(self.name(), h)?;
                     sink.add(nv + start + k, h);
                 }
             }
         } else {
             for fi in 0..self.facets.len() {
+                if !sink.wants(nv + fi) {
+                    continue;
+                }
                 let h = self.adjoint_hessian(x, vs, fi);
                 finite_block(self.name(), h.as_slice())?;
                 sink.add(nv + fi, h.as_slice());

@@ -101,6 +101,9 @@ impl Functional for LineEnergy {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (i, &[a, b]) in self.edges.iter().enumerate() {
+            if !sink.wants(i) {
+                continue;
+            }
             let (_, _, k) = edge::length(&p(x, a), &p(x, b));
             let mut h = [0.0; 36];
             for c in 0..3 {

@@ -138,6 +138,9 @@ impl Functional for StrainEnergy {
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         for (e, (&f, r)) in self.facets.iter().zip(&self.reference).enumerate() {
+            if !sink.wants(e) {
+                continue;
+            }
             let h = energy_hessian(&facet::gather(x, f), r, &self.moduli);
             finite_block("strain", h.as_slice())?;
             sink.add(e, h.as_slice());
