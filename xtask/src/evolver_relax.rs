@@ -774,6 +774,9 @@ pub struct OursRun {
     pub iterations: usize,
     /// Wall time over all stages, mesh included.
     pub seconds: f64,
+    /// CPU time (user + system, all threads of this process) over the same run; `None` without
+    /// `/proc`.
+    pub cpu_seconds: Option<f64>,
     /// Final vertex positions (flat, 3 per vertex) of the converged state.
     pub positions: Option<Vec<f64>>,
 }
@@ -787,6 +790,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
         p.reduced_volume,
     );
     let t0 = Instant::now();
+    let cpu0 = process_cpu_seconds(std::process::id());
     let mut stage_iterations = 0;
     let result = minimize::relax_composite(&protocol, &mut |progress| {
         if let minimize::Progress::Stage(s) = progress {
@@ -802,6 +806,9 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
         }
     });
     let seconds = t0.elapsed().as_secs_f64();
+    let cpu_seconds = cpu0
+        .zip(process_cpu_seconds(std::process::id()))
+        .map(|(a, b)| b - a);
     match result {
         Ok(r) => {
             let same = r.mesh.surface.triangles() == shared.mesh.surface.triangles()
@@ -817,6 +824,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 strain_over_8pi_b: finite(r.report.strain_over_8pi_b),
                 iterations: r.iterations,
                 seconds: r.seconds,
+                cpu_seconds,
                 positions: Some(s.x.clone()),
             }
         }
@@ -832,6 +840,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 strain_over_8pi_b: None,
                 iterations: stage_iterations,
                 seconds,
+                cpu_seconds,
                 positions: None,
             }
         }
@@ -982,7 +991,7 @@ pub fn to_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "alpha,phi_s,reduced_volume,thickness_over_radius,target_facets,facets,vertices,timing_row,\
 ours_status,ours_energy_over_8pi_b,ours_step,ours_constraint_residual,ours_lowest_eigenvalue,\
-ours_solid_gaussian_curvature,ours_strain_over_8pi_b,ours_iterations,ours_seconds,\
+ours_solid_gaussian_curvature,ours_strain_over_8pi_b,ours_iterations,ours_seconds,ours_cpu_seconds,\
 evolver_status,evolver_energy_over_8pi_b,evolver_step,evolver_scale,evolver_newton_total,\
 evolver_newton_final,evolver_seconds,evolver_cpu_seconds,evolver_met_step,evolver_constraint_residual,\
 evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_minus_evolver\n",
@@ -993,7 +1002,7 @@ evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_mi
         let e = &r.evolver;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             p.alpha,
             p.phi_s,
             p.reduced_volume,
@@ -1011,6 +1020,7 @@ evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_mi
             cell(o.strain_over_8pi_b),
             o.iterations,
             o.seconds,
+            cell(o.cpu_seconds),
             quoted(&e.status.text()),
             cell(e.energy_over_8pi_b),
             cell(e.step),
@@ -1039,10 +1049,11 @@ pub fn to_markdown(rows: &[Row], protocol: &EvolverProtocol, set: PointSet) -> S
 (points `{}`; B = R = 1, ν = 0.4, Y = B/t², fixed A_solid, A_fluid, V). Ours: `minimize::relax_composite` \
 (Y ramp from 10⁴, Newton to a 10⁻⁹ step, saddle check). Evolver: Y ramp from {:e} by ×{:.4} per stage, each \
 stage `V` (fluid vertices), `g {}` (conjugate gradient), up to {} `hessian_seek`; at the target Y up to {} `hessian_seek` until the full Newton \
-step (max vertex displacement / `last_hessian_scale`) < {:e}; wall-clock budget {} s per run. \
+step (max vertex displacement / `last_hessian_scale`) < {:e}; budget {} s of CPU time per run. \
 \"step\" is the infinity norm of the last full Newton step; \"resid.\" the largest relative residual of \
 A_solid, A_fluid, V; ΔE = (ours − Evolver)/Evolver of E/8πB. The first row (†) is the side-by-side timing \
-on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
+on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸. The time ratio is Evolver's CPU time (its `clock`) over \
+ours (user + system time of all our threads), so that other jobs on the machine do not change it.\n",
         set.name(),
         protocol.initial_young_modulus,
         protocol.young_factor,
@@ -1055,12 +1066,12 @@ on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
     let _ = writeln!(
         s,
         "| α | φs | v̄ | t/R | facets | ours E/8πB | ours step | ours resid. | ours λ_min | ours its | ours s \
-| Evolver E/8πB | Evolver step | Evolver scale | Evolver Newton | Evolver s | Evolver < 10⁻⁹ | Evolver resid. \
-| ΔE | time ratio |"
+| ours CPU s | Evolver E/8πB | Evolver step | Evolver scale | Evolver Newton | Evolver s | Evolver CPU s | Evolver < 10⁻⁹ \
+| Evolver resid. | ΔE | CPU time ratio |"
     );
     let _ = writeln!(
         s,
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
     );
     for r in rows {
         let p = &r.point;
@@ -1080,14 +1091,15 @@ on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
             EvolverStatus::Budget => "no",
             _ => "—",
         };
-        let ratio = if o.error.is_none() && o.seconds > 0.0 {
-            format!("{:.1}", e.seconds / o.seconds)
-        } else {
-            "—".into()
+        let ratio = match (o.error.is_none(), e.cpu_seconds, o.cpu_seconds) {
+            (true, Some(ec), Some(oc)) if oc > 0.0 => format!("{:.1}", ec / oc),
+            (true, _, _) if o.seconds > 0.0 => format!("{:.1} (wall)", e.seconds / o.seconds),
+            _ => "—".into(),
         };
+        let cpu = |c: Option<f64>| c.map_or_else(|| "—".into(), |c| format!("{c:.1}"));
         let _ = writeln!(
             s,
-            "| {}{} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} |",
+            "| {}{} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
             p.alpha,
             if p.timing_row { " †" } else { "" },
             p.phi_s,
@@ -1100,11 +1112,13 @@ on one ≈2.5·10³-facet mesh at the issue's Y = 10⁸.\n",
             o.lowest_eigenvalue.map_or_else(|| "—".into(), |v| format!("{v:.2e}")),
             o.iterations,
             o.seconds,
+            cpu(o.cpu_seconds),
             ev_e,
             sci(e.step),
             e.scale.map_or_else(|| "—".into(), |v| format!("{v:.2}")),
             e.newton_total,
             e.seconds,
+            cpu(e.cpu_seconds),
             met,
             sci(e.constraint_residual),
             r.rel_diff().map_or_else(|| "—".into(), |v| format!("{v:+.2e}")),
@@ -2031,6 +2045,7 @@ FINAL 2.5e1 5e-10 1.0 1 1 0\n";
             strain_over_8pi_b: Some(1e-4),
             iterations: 300,
             seconds: 30.0,
+            cpu_seconds: None,
             positions: None,
         };
         let mut from_ours = EvolverRun::failed(EvolverStatus::Timeout(300.0));
@@ -2130,6 +2145,7 @@ FINAL 2.5e1 5e-10 1.0 1 1 0\n";
                 strain_over_8pi_b: None,
                 iterations: 40,
                 seconds: 1.0,
+                cpu_seconds: Some(0.9),
                 positions: None,
             },
             evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
