@@ -23,6 +23,16 @@ fn peak_mib() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
+/// User + system CPU seconds of this process, all threads (Linux `/proc/self/stat` fields 14
+/// and 15, in clock ticks of 1/100 s).
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = &s[s.rfind(')')? + 1..];
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let target: usize = args.get(1).map_or(Ok(2500), |s| s.parse())?;
@@ -45,8 +55,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue (reduced / full space) | solid K | iterations | seconds | peak MiB |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| α | φs | v̄ | facets | E/8πB | step | constraints | lowest eigenvalue (mirrored / full space) | full-space polish | solid K | iterations | seconds | CPU s | peak MiB |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (alpha, phi, v) in points {
         reset_peak();
         let protocol = Protocol::new(
@@ -55,21 +65,45 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             0.4,
             v,
         );
+        let cpu0 = cpu_seconds();
         match relax_composite(&protocol, &mut |_| {}) {
-            Ok(r) => println!(
-                "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.2e} / {:.2e} | {:.4} | {} | {:.1} | {:.0} |",
-                r.mesh.surface.n_facets(),
-                r.report.energy_over_8pi_b,
-                r.outcome.state.step,
-                r.outcome.state.constraint_residual,
-                r.outcome.lowest_eigenvalue.unwrap_or(f64::NAN),
-                r.full_space_lowest_eigenvalue.unwrap_or(f64::NAN),
-                r.report.solid_gaussian_curvature,
-                r.iterations,
-                r.seconds,
-                peak_mib().unwrap_or(f64::NAN)
-            ),
-            Err(e) => println!("| {alpha} | {phi} | {v} | – | failed: {e} | | | | | | | |"),
+            Ok(r) => {
+                // After a polish the outcome is the full-space run's; the mirror-reduced
+                // state's eigenvalues are in the polish record.
+                let mirrored = match &r.polish {
+                    Some(p) => p.mirrored_lowest_eigenvalues.0,
+                    None => r.outcome.lowest_eigenvalue,
+                }
+                .unwrap_or(f64::NAN);
+                let polish = match &r.polish {
+                    None => "–".to_string(),
+                    Some(p) => match (&p.rejected, p.polished_energy_over_8pi_b) {
+                        (None, Some(_)) => format!(
+                            "{} its, {:.1} s, from {:.6} (λ {:.1e})",
+                            p.iterations,
+                            p.seconds,
+                            p.mirrored_energy_over_8pi_b,
+                            p.mirrored_lowest_eigenvalues.1
+                        ),
+                        (reason, _) => format!("not kept: {}", reason.as_deref().unwrap_or("?")),
+                    },
+                };
+                println!(
+                    "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.2e} / {:.2e} | {polish} | {:.4} | {} | {:.1} | {:.1} | {:.0} |",
+                    r.mesh.surface.n_facets(),
+                    r.report.energy_over_8pi_b,
+                    r.outcome.state.step,
+                    r.outcome.state.constraint_residual,
+                    mirrored,
+                    r.full_space_lowest_eigenvalue.unwrap_or(f64::NAN),
+                    r.report.solid_gaussian_curvature,
+                    r.iterations,
+                    r.seconds,
+                    cpu0.zip(cpu_seconds()).map_or(f64::NAN, |(a, b)| b - a),
+                    peak_mib().unwrap_or(f64::NAN)
+                )
+            }
+            Err(e) => println!("| {alpha} | {phi} | {v} | – | failed: {e} | | | | | | | | | |"),
         }
     }
     Ok(())

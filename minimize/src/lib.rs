@@ -70,7 +70,8 @@ pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};
 pub use protocol::{
-    relax_composite, BranchTension, Progress, Protocol, Relaxation, Stage, StageRecord, Start,
+    relax_composite, BranchTension, Polish, Progress, Protocol, Relaxation, Stage, StageRecord,
+    Start,
 };
 pub use solver::{
     Counts, FrameUpdates, IterationRecord, Minimizer, Outcome, RestorationMetric, Settings, State,

@@ -271,21 +271,42 @@ pub struct Relaxation {
     /// saddle check ran. Negative only if the full-space polish of a mirror-reduced
     /// state failed or ended higher (then the state is a symmetric saddle).
     pub full_space_lowest_eigenvalue: Option<f64>,
+    /// The full-space polish, if the mirror-reduced minimum was a full-space saddle.
+    pub polish: Option<Polish>,
     /// Energies and geometry of the converged state.
     pub report: VesicleReport,
     /// The Young modulus of the converged state.
     pub young_modulus: f64,
     /// Every stage, in order.
     pub stages: Vec<StageRecord>,
-    /// Iterations over all stages.
+    /// Iterations over all stages and the full-space polish.
     pub iterations: usize,
-    /// Wall time over all stages (mesh included).
+    /// Wall time over all stages and the polish (mesh included).
     pub seconds: f64,
     /// The run's workspace (factorisation, scatter maps) while it is kept; dropped
     /// before the full-space check so the two factorisations never coexist (peak
     /// memory), and rebuilt by [`Relaxation::stiffen`] if needed (every run starts
     /// afresh, so a rebuilt workspace gives the same result).
     solver: Option<Minimizer>,
+}
+
+/// What the full-space polish of a mirror-reduced state did ([`relax_composite`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polish {
+    /// E/(8πB) of the mirror-reduced state (a full-space saddle).
+    pub mirrored_energy_over_8pi_b: f64,
+    /// Its lowest eigenvalues: in the mirror-symmetric subspace (positive: a minimum there)
+    /// and in the full space (negative: the saddle).
+    pub mirrored_lowest_eigenvalues: (Option<f64>, f64),
+    /// E/(8πB) where the polish converged, if it did.
+    pub polished_energy_over_8pi_b: Option<f64>,
+    /// Iterations of the polish (of a failed one: up to the failure).
+    pub iterations: usize,
+    /// Wall time of the polish (the full-space problem's setup included).
+    pub seconds: f64,
+    /// Why the polished state was not kept (the polish failed, or ended higher); `None` when
+    /// it was.
+    pub rejected: Option<String>,
 }
 
 /// Continuation state shared by the stages.
@@ -524,16 +545,42 @@ pub fn relax_composite(
     // full-space check finds a negative direction (the minimum breaks the mirror
     // symmetry), the state is polished in the full space with saddle escapes and
     // kept if that converges lower.
-    if best.full_space_lowest_eigenvalue.is_some_and(|l| l < 0.0) {
-        if let Ok((problem, outcome)) = polish_in_full_space(protocol, &best, observer) {
-            if outcome.state.energy <= best.outcome.state.energy {
+    if let Some(saddle) = best.full_space_lowest_eigenvalue.filter(|l| *l < 0.0) {
+        let t0 = Instant::now();
+        let mut polish = Polish {
+            mirrored_energy_over_8pi_b: best.report.energy_over_8pi_b,
+            mirrored_lowest_eigenvalues: (best.outcome.lowest_eigenvalue, saddle),
+            polished_energy_over_8pi_b: None,
+            iterations: 0,
+            seconds: 0.0,
+            rejected: None,
+        };
+        match polish_in_full_space(protocol, &best, observer) {
+            Ok((problem, outcome)) => {
+                let report = problem.report(&outcome.state.x)?;
+                polish.iterations = outcome.iterations;
+                polish.polished_energy_over_8pi_b = Some(report.energy_over_8pi_b);
                 best.iterations += outcome.iterations;
-                best.full_space_lowest_eigenvalue = outcome.lowest_eigenvalue;
-                best.report = problem.report(&outcome.state.x)?;
-                best.problem = problem;
-                best.outcome = outcome;
+                if outcome.state.energy <= best.outcome.state.energy {
+                    best.full_space_lowest_eigenvalue = outcome.lowest_eigenvalue;
+                    best.report = report;
+                    best.problem = problem;
+                    best.outcome = outcome;
+                } else {
+                    polish.rejected = Some(format!(
+                        "ended higher, at E/8πB = {}",
+                        report.energy_over_8pi_b
+                    ));
+                }
+            }
+            Err(e) => {
+                polish.iterations = e.last_state().map_or(0, |s| s.iteration);
+                best.iterations += polish.iterations;
+                polish.rejected = Some(e.to_string());
             }
         }
+        polish.seconds = t0.elapsed().as_secs_f64();
+        best.polish = Some(polish);
     }
     best.seconds = start.elapsed().as_secs_f64();
     Ok(best)
@@ -619,6 +666,7 @@ fn relax_on(
         problem,
         outcome,
         full_space_lowest_eigenvalue,
+        polish: None,
         report,
         young_modulus: young,
         stages,

@@ -118,6 +118,35 @@ fn mirror_reduced_relaxation_matches_the_full_space_one() {
         .expect("full-space check ran");
     assert!(lowest > 0.0, "full-space lowest eigenvalue {lowest}");
     assert_eq!(b.full_space_lowest_eigenvalue, b.outcome.lowest_eigenvalue);
+    assert!(a.polish.is_none() && b.polish.is_none());
+}
+
+#[test]
+fn a_symmetric_saddle_is_polished_to_a_full_space_minimum() {
+    // Issue 6's timing row (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the
+    // mirror-reduced minimum is a saddle of the full problem (measured lowest eigenvalue
+    // −1.2e-3). The full-space polish descends along the circular domain's soft
+    // bending-direction mode for about 350 iterations (measured 349) to a minimum 1.9e-4 below
+    // it; the final run's budget of 200 iterations stopped it half way and kept the saddle.
+    let spec = mesh::CompositeSpec::new(1.0, 0.08, 1000).with_outline_edge(0.08);
+    let protocol = Protocol::new(spec, 1e-4, 0.4, 0.985);
+    let r = relax_composite(&protocol, &mut |_| {}).unwrap();
+    assert_eq!(r.mesh.surface.n_facets(), 2568);
+    let p = r
+        .polish
+        .as_ref()
+        .expect("the symmetric state is a full-space saddle");
+    assert!(p.rejected.is_none(), "{:?}", p.rejected);
+    assert!(p.iterations > 200, "{} iterations", p.iterations);
+    let e = p.polished_energy_over_8pi_b.expect("converged");
+    assert!(
+        e < p.mirrored_energy_over_8pi_b - 1e-4,
+        "{} -> {e}",
+        p.mirrored_energy_over_8pi_b
+    );
+    assert_eq!(r.report.energy_over_8pi_b, e);
+    assert!(r.full_space_lowest_eigenvalue.is_some_and(|l| l > 0.0));
+    assert_converged_minimum(&r, 0.08, 0.01, "polished timing row");
 }
 
 #[test]
