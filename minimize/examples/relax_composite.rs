@@ -49,6 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(y) = std::env::var("Y0").ok().and_then(|s| s.parse().ok()) {
         protocol.initial_young_modulus = y;
     }
+    // STEP_MODE=full|solid-gauge: the whole protocol in the full space (whole-vesicle or
+    // solid gauge) instead of the mirror-symmetric subspace.
+    match std::env::var("STEP_MODE").as_deref() {
+        Ok("full") => protocol.step_mode = minimize::StepMode::NormalFluid,
+        Ok("solid-gauge") => protocol.step_mode = minimize::StepMode::NormalFluidSolidGauge,
+        _ => {}
+    }
     // MAX_ITERATIONS: iteration budget of the final run and the full-space polish.
     if let Some(n) = std::env::var("MAX_ITERATIONS")
         .ok()

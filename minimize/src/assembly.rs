@@ -582,9 +582,10 @@ mod tests {
 
     #[test]
     fn one_element_per_orbit_gives_the_whole_reduced_hessian() {
-        // Mirror-reduced composite vesicle (issue 6 item 6) at a symmetric, non-trivial state:
-        // the reduced Lagrangian Hessian assembled from one element per orbit (weighted by the
-        // orbit's size) equals the one assembled from every element.
+        // Mirror-reduced and half-turn-reduced composite vesicles (issue 6 item 6) at a
+        // symmetric, non-trivial state: the reduced Lagrangian Hessian assembled from one
+        // element per orbit (weighted by the orbit's size) equals the one assembled from every
+        // element.
         let spec = mesh::CompositeSpec::new(2.1, 0.08, 600);
         let m = mesh::composite_vesicle(&spec).unwrap();
         let mut surface = m.surface.clone();
@@ -595,49 +596,58 @@ mod tests {
             young_modulus: 1e5,
             ..elastic::Parameters::default()
         };
-        let v = VesicleProblem::with_step_mode(
-            &surface,
-            &m.reference_positions,
-            &params,
-            0.97,
-            StepMode::NormalFluidMirrored,
-        )
-        .unwrap();
-        let problem = &v.problem;
-        let x = v.initial_coordinates();
-        let mut weighted = Assembly::new(problem).unwrap();
-        // Bending, strain, solid area, fluid area and volume are all reduced to about a quarter.
-        let reduced: Vec<f64> = weighted
-            .term_weights
-            .iter()
-            .chain(&weighted.constraint_weights)
-            .flatten()
-            .map(|w| w.iter().filter(|w| **w > 0.0).count() as f64 / w.len() as f64)
-            .collect();
-        assert_eq!(reduced.len(), 5, "weighted functions: {reduced:?}");
-        assert!(reduced.iter().all(|f| *f < 0.3), "{reduced:?}");
-        let mut whole = Assembly::new(problem).unwrap();
-        whole.term_weights.iter_mut().for_each(|w| *w = None);
-        whole.constraint_weights.iter_mut().for_each(|w| *w = None);
-        let nu: Vec<f64> = (0..problem.constraints().len())
-            .map(|k| 0.7 - 0.45 * k as f64)
-            .collect();
-        let (mut hw, mut hf) = (
-            vec![0.0; weighted.pattern.nnz()],
-            vec![0.0; whole.pattern.nnz()],
-        );
-        for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
-            a.update_frames(problem, &x);
-            a.lagrangian_hessian(problem, &x, &nu, h);
+        // (mode, largest fraction of elements assembled): orbits of 4 and of 2.
+        for (mode, fraction) in [
+            (StepMode::NormalFluidMirrored, 0.3),
+            (StepMode::NormalFluidHalfTurn, 0.55),
+        ] {
+            let v = VesicleProblem::with_step_mode(
+                &surface,
+                &m.reference_positions,
+                &params,
+                0.97,
+                mode,
+            )
+            .unwrap();
+            let problem = &v.problem;
+            let x = v.initial_coordinates();
+            let mut weighted = Assembly::new(problem).unwrap();
+            // Bending, strain, solid area, fluid area and volume are all reduced.
+            let reduced: Vec<f64> = weighted
+                .term_weights
+                .iter()
+                .chain(&weighted.constraint_weights)
+                .flatten()
+                .map(|w| w.iter().filter(|w| **w > 0.0).count() as f64 / w.len() as f64)
+                .collect();
+            assert_eq!(reduced.len(), 5, "{mode:?}: weighted functions {reduced:?}");
+            assert!(
+                reduced.iter().all(|f| *f < fraction),
+                "{mode:?}: {reduced:?}"
+            );
+            let mut whole = Assembly::new(problem).unwrap();
+            whole.term_weights.iter_mut().for_each(|w| *w = None);
+            whole.constraint_weights.iter_mut().for_each(|w| *w = None);
+            let nu: Vec<f64> = (0..problem.constraints().len())
+                .map(|k| 0.7 - 0.45 * k as f64)
+                .collect();
+            let (mut hw, mut hf) = (
+                vec![0.0; weighted.pattern.nnz()],
+                vec![0.0; whole.pattern.nnz()],
+            );
+            for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
+                a.update_frames(problem, &x);
+                a.lagrangian_hessian(problem, &x, &nu, h);
+            }
+            let scale = hf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = hw
+                .iter()
+                .zip(&hf)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                scale > 0.0 && worst <= 1e-12 * scale,
+                "{mode:?}: {worst:e} of {scale:e}"
+            );
         }
-        let scale = hf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let worst = hw
-            .iter()
-            .zip(&hf)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        assert!(
-            scale > 0.0 && worst <= 1e-12 * scale,
-            "{worst:e} of {scale:e}"
-        );
     }
 }

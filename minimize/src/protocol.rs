@@ -302,6 +302,9 @@ pub struct Polish {
     pub polished_energy_over_8pi_b: Option<f64>,
     /// Iterations of the polish (of a failed one: up to the failure).
     pub iterations: usize,
+    /// Whether the half-turn-symmetric run ended at a full-space minimum, so that no
+    /// full-space run was needed ([`StepMode::NormalFluidHalfTurn`]).
+    pub half_turn: bool,
     /// Wall time of the polish (the full-space problem's setup included).
     pub seconds: f64,
     /// Why the polished state was not kept (the polish failed, or ended higher); `None` when
@@ -553,16 +556,20 @@ pub fn relax_composite(
             polished_energy_over_8pi_b: None,
             iterations: 0,
             seconds: 0.0,
+            half_turn: false,
             rejected: None,
         };
-        match polish_in_full_space(protocol, &best, observer) {
-            Ok((problem, outcome)) => {
+        let mut iterations = 0;
+        let result = polish_saddle(protocol, &best, observer, &mut iterations);
+        polish.iterations = iterations;
+        best.iterations += iterations;
+        match result {
+            Ok((problem, outcome, lowest, half_turn)) => {
                 let report = problem.report(&outcome.state.x)?;
-                polish.iterations = outcome.iterations;
                 polish.polished_energy_over_8pi_b = Some(report.energy_over_8pi_b);
-                best.iterations += outcome.iterations;
+                polish.half_turn = half_turn;
                 if outcome.state.energy <= best.outcome.state.energy {
-                    best.full_space_lowest_eigenvalue = outcome.lowest_eigenvalue;
+                    best.full_space_lowest_eigenvalue = lowest;
                     best.report = report;
                     best.problem = problem;
                     best.outcome = outcome;
@@ -573,11 +580,7 @@ pub fn relax_composite(
                     ));
                 }
             }
-            Err(e) => {
-                polish.iterations = e.last_state().map_or(0, |s| s.iteration);
-                best.iterations += polish.iterations;
-                polish.rejected = Some(e.to_string());
-            }
+            Err(e) => polish.rejected = Some(e.to_string()),
         }
         polish.seconds = t0.elapsed().as_secs_f64();
         best.polish = Some(polish);
@@ -586,24 +589,51 @@ pub fn relax_composite(
     Ok(best)
 }
 
-/// The final run again in the full space (normal-only fluid steps, no symmetry) from
-/// a mirror-reduced state, with the caller's settings (saddle escapes included). Its
-/// workspace is dropped on return (peak memory; `Relaxation::stiffen` rebuilds one).
-fn polish_in_full_space(
+/// The final run again from a mirror-reduced state that is a full-space saddle, with the
+/// caller's settings (saddle escapes included) and the polish budget: first in the half-turn
+/// subspace ([`StepMode::NormalFluidHalfTurn`], half the unknowns of the full space); if that
+/// ends at a full-space saddle too, or fails, in the full space (normal-only fluid steps, no
+/// symmetry). Returns the problem, the outcome, its full-space lowest eigenvalue and whether
+/// the half-turn run sufficed; `iterations` counts every polish iteration, of failed runs
+/// too. The workspaces are dropped on return (peak memory; `Relaxation::stiffen` rebuilds
+/// one).
+fn polish_saddle(
     protocol: &Protocol,
     relaxed: &Relaxation,
     observer: &mut dyn FnMut(Progress),
-) -> Result<(VesicleProblem, Outcome), MinimizeError> {
-    let problem = relaxed.problem.full_space(&relaxed.outcome.state.x)?;
-    let settings = Settings {
-        max_iterations: protocol.polish_iterations,
-        ..protocol.settings.clone()
+    iterations: &mut usize,
+) -> Result<(VesicleProblem, Outcome, Option<f64>, bool), MinimizeError> {
+    let mut run = |problem: &VesicleProblem, x: &[f64], iterations: &mut usize| {
+        let settings = Settings {
+            max_iterations: protocol.polish_iterations,
+            ..protocol.settings.clone()
+        };
+        let mut solver = Minimizer::new(&problem.problem, settings)?;
+        let result = solver.minimize_with(&problem.problem, x, &mut |r| {
+            observer(Progress::Iteration(Stage::Final, r))
+        });
+        *iterations += match &result {
+            Ok(o) => o.iterations,
+            Err(e) => e.last_state().map_or(0, |s| s.iteration),
+        };
+        result
     };
-    let mut solver = Minimizer::new(&problem.problem, settings)?;
-    let outcome = solver.minimize_with(&problem.problem, &relaxed.outcome.state.x, &mut |r| {
-        observer(Progress::Iteration(Stage::Final, r))
-    })?;
-    Ok((problem, outcome))
+    let x = &relaxed.outcome.state.x;
+    let mut start = (relaxed.problem.full_space(x)?, x.clone());
+    let half = relaxed.problem.half_turn_space(x)?;
+    if let Ok(outcome) = run(&half, x, iterations) {
+        if outcome.state.energy <= relaxed.outcome.state.energy {
+            let lowest = full_space_check(&half, &protocol.settings, &outcome)?;
+            if !lowest.is_some_and(|l| l < 0.0) {
+                return Ok((half, outcome, lowest, true));
+            }
+            start = (half.full_space(&outcome.state.x)?, outcome.state.x.clone());
+        }
+    }
+    let (full, x) = start;
+    let outcome = run(&full, &x, iterations)?;
+    let lowest = outcome.lowest_eigenvalue;
+    Ok((full, outcome, lowest, false))
 }
 
 /// One run of the protocol on `mesh` (mirror planes of the symmetric step mode: x = 0

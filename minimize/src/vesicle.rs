@@ -69,6 +69,14 @@ pub enum StepMode {
     /// three relabelling modes (the solid sliding and spinning over the fluid mesh).
     /// The full-space saddle check and polish of mirror-reduced states use it.
     NormalFluidSolidGauge,
+    /// [`StepMode::NormalFluidSolidGauge`] restricted to shapes symmetric under the half turn
+    /// (x, y, z) → (−x, −y, z) about the z axis ([`HalfTurnFrames`]), a subgroup of the mirror
+    /// symmetry: half the unknowns, and the soft bending-direction mode of a circular domain is
+    /// free (a bent domain keeps the half turn at any bending direction). The half turn fixes the
+    /// rigid motions except the translation along and the rotation about z, and the solid's
+    /// relabelling modes except its spin about z; the solid's translation along z and spin about
+    /// z are held. The first stage of the full-space polish of a mirror-reduced saddle.
+    NormalFluidHalfTurn,
 }
 
 /// The D2 mirror symmetry (x → −x, y → −y) of a mesh, found from its positions.
@@ -265,6 +273,80 @@ impl StepFrames for MirrorFrames {
                 .map(|g| images.iter().map(|i| i[g]).collect())
                 .collect(),
         )
+    }
+}
+
+/// [`NormalFrames`] on the half-turn-symmetric subspace (see [`StepMode::NormalFluidHalfTurn`]):
+/// each pair {v, v'} with v' the image of v under (x, y, z) → (−x, −y, z) moves with its lower
+/// index, the other member's directions rotated; a vertex on the z axis moves along z only.
+pub struct HalfTurnFrames {
+    inner: NormalFrames,
+    owner: Vec<u32>,
+    image: Vec<u32>,
+}
+
+impl HalfTurnFrames {
+    fn new(inner: NormalFrames, symmetry: &MirrorSymmetry) -> Self {
+        let image: Vec<u32> = symmetry.images.iter().map(|i| i[2]).collect();
+        let owner = image
+            .iter()
+            .enumerate()
+            .map(|(v, &w)| (v as u32).min(w))
+            .collect();
+        Self {
+            inner,
+            owner,
+            image,
+        }
+    }
+    fn on_axis(&self, v: usize) -> bool {
+        self.image[v] as usize == v
+    }
+}
+
+impl StepFrames for HalfTurnFrames {
+    fn dims(&self) -> Vec<usize> {
+        (0..self.owner.len())
+            .map(|v| {
+                if self.inner.fluid[v] || self.on_axis(v) {
+                    1
+                } else {
+                    3
+                }
+            })
+            .collect()
+    }
+    fn frames(&self, x: &[f64], out: &mut [[f64; 9]]) {
+        self.inner.frames(x, out);
+        for (v, o) in out.iter_mut().enumerate() {
+            if self.on_axis(v) {
+                // The normal of a symmetric shape is along z on the axis; a solid vertex
+                // there moves along z only.
+                let z = if self.inner.fluid[v] && o[2] < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                *o = [0.0, 0.0, z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            }
+        }
+        for v in 0..out.len() {
+            let r = self.owner[v] as usize;
+            if r != v {
+                let mut b = out[r];
+                for p in 0..3 {
+                    b[3 * p] = -b[3 * p];
+                    b[3 * p + 1] = -b[3 * p + 1];
+                }
+                out[v] = b;
+            }
+        }
+    }
+    fn owners(&self) -> Option<Vec<u32>> {
+        Some(self.owner.clone())
+    }
+    fn symmetry_images(&self) -> Option<Vec<Vec<u32>>> {
+        Some(vec![self.image.clone()])
     }
 }
 
@@ -628,6 +710,22 @@ impl VesicleProblem {
                     symmetry,
                 }))?;
             }
+            StepMode::NormalFluidHalfTurn => {
+                let symmetry = MirrorSymmetry::detect(surface.positions(), 1e-9)?;
+                let frames = NormalFrames::on(surface);
+                let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
+                let mut gauge = if solid.iter().filter(|s| **s).count() >= 3 {
+                    crate::gauge::rigid_body_constraints_on(&x, &solid)?
+                } else {
+                    rigid_body_constraints(&x)?
+                };
+                // Translations x, y, z, then rotations about x, y, z: the half turn keeps the
+                // translation along z and the rotation about z.
+                for (f, t, scale) in [gauge.swap_remove(5), gauge.swap_remove(2)] {
+                    problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
+                }
+                problem.set_step_frames(Box::new(HalfTurnFrames::new(frames, &symmetry)))?;
+            }
             StepMode::NormalFluid | StepMode::NormalFluidSolidGauge => {
                 let frames = NormalFrames::on(surface);
                 let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
@@ -694,6 +792,17 @@ impl VesicleProblem {
     /// the full space, the solid's rigid motion held at its value at `x`
     /// ([`StepMode::NormalFluidSolidGauge`]).
     pub fn full_space(&self, x: &[f64]) -> Result<VesicleProblem, MinimizeError> {
+        self.in_space(x, StepMode::NormalFluidSolidGauge)
+    }
+
+    /// The same problem at `x` in the half-turn-symmetric subspace
+    /// ([`StepMode::NormalFluidHalfTurn`]); `x` must be half-turn symmetric (a mirror-reduced
+    /// state is).
+    pub fn half_turn_space(&self, x: &[f64]) -> Result<VesicleProblem, MinimizeError> {
+        self.in_space(x, StepMode::NormalFluidHalfTurn)
+    }
+
+    fn in_space(&self, x: &[f64], mode: StepMode) -> Result<VesicleProblem, MinimizeError> {
         let mut surface = self.surface.clone();
         let positions: Vec<Vector3<f64>> = x
             .chunks(3)
@@ -704,13 +813,8 @@ impl VesicleProblem {
             .map_err(|e| MinimizeError::Mesh {
                 reason: e.to_string(),
             })?;
-        let mut full = Self::with_step_mode(
-            &surface,
-            &self.reference,
-            &self.parameters,
-            0.5,
-            StepMode::NormalFluidSolidGauge,
-        )?;
+        let mut full =
+            Self::with_step_mode(&surface, &self.reference, &self.parameters, 0.5, mode)?;
         for &i in self.area_indices.iter().chain([&self.volume_index]) {
             full.problem
                 .set_target(i, self.problem.constraints()[i].target)?;

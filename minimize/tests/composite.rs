@@ -125,9 +125,10 @@ fn mirror_reduced_relaxation_matches_the_full_space_one() {
 fn a_symmetric_saddle_is_polished_to_a_full_space_minimum() {
     // Issue 6's timing row (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the
     // mirror-reduced minimum is a saddle of the full problem (measured lowest eigenvalue
-    // −1.2e-3). The full-space polish descends along the circular domain's soft
-    // bending-direction mode for about 350 iterations (measured 349) to a minimum 1.9e-4 below
-    // it; the final run's budget of 200 iterations stopped it half way and kept the saddle.
+    // −1.2e-3). The polish descends along the circular domain's soft bending-direction mode
+    // for about 350 iterations (measured 347 in the half-turn subspace, 349 in the full space,
+    // to the same state) to a minimum 1.9e-4 below it; the final run's budget of 200 iterations
+    // stopped it half way and kept the saddle.
     let spec = mesh::CompositeSpec::new(1.0, 0.08, 1000).with_outline_edge(0.08);
     let protocol = Protocol::new(spec, 1e-4, 0.4, 0.985);
     let r = relax_composite(&protocol, &mut |_| {}).unwrap();
@@ -138,6 +139,9 @@ fn a_symmetric_saddle_is_polished_to_a_full_space_minimum() {
         .expect("the symmetric state is a full-space saddle");
     assert!(p.rejected.is_none(), "{:?}", p.rejected);
     assert!(p.iterations > 200, "{} iterations", p.iterations);
+    // The minimum keeps the half turn about z (a bent circular domain does at any bending
+    // direction), so the half-turn-symmetric run reaches it without a full-space run.
+    assert!(p.half_turn, "a full-space run was needed");
     let e = p.polished_energy_over_8pi_b.expect("converged");
     assert!(
         e < p.mirrored_energy_over_8pi_b - 1e-4,
