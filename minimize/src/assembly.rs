@@ -635,6 +635,10 @@ mod tests {
                 vec![0.0; weighted.pattern.nnz()],
                 vec![0.0; whole.pattern.nnz()],
             );
+            // A refill after another one (other multipliers) leaves nothing stale behind.
+            let other: Vec<f64> = nu.iter().map(|v| -3.0 * v + 1.0).collect();
+            weighted.update_frames(problem, &x);
+            weighted.lagrangian_hessian(problem, &x, &other, &mut hw);
             for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
                 a.update_frames(problem, &x);
                 a.lagrangian_hessian(problem, &x, &nu, h);
