@@ -56,6 +56,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok("solid-gauge") => protocol.step_mode = minimize::StepMode::NormalFluidSolidGauge,
         _ => {}
     }
+    // MAX_STEP: largest step (infinity norm) of the intermediate stages.
+    if let Some(m) = std::env::var("MAX_STEP").ok().and_then(|s| s.parse().ok()) {
+        protocol.stage_settings.max_step = m;
+    }
     // MAX_ITERATIONS: iteration budget of the final run and the full-space polish.
     if let Some(n) = std::env::var("MAX_ITERATIONS")
         .ok()

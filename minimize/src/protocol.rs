@@ -619,18 +619,22 @@ fn polish_saddle(
         result
     };
     let x = &relaxed.outcome.state.x;
-    let mut start = (relaxed.problem.full_space(x)?, x.clone());
     let half = relaxed.problem.half_turn_space(x)?;
+    let mut start = None;
     if let Ok(outcome) = run(&half, x, iterations) {
         if outcome.state.energy <= relaxed.outcome.state.energy {
             let lowest = full_space_check(&half, &protocol.settings, &outcome)?;
             if !lowest.is_some_and(|l| l < 0.0) {
                 return Ok((half, outcome, lowest, true));
             }
-            start = (half.full_space(&outcome.state.x)?, outcome.state.x.clone());
+            start = Some(outcome.state.x);
         }
     }
-    let (full, x) = start;
+    // One problem at a time (peak memory): the full-space one is built after the half-turn
+    // one is gone.
+    drop(half);
+    let x = start.unwrap_or_else(|| x.clone());
+    let full = relaxed.problem.full_space(&x)?;
     let outcome = run(&full, &x, iterations)?;
     let lowest = outcome.lowest_eigenvalue;
     Ok((full, outcome, lowest, false))
