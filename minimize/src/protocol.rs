@@ -618,21 +618,30 @@ fn polish_saddle(
         };
         result
     };
+    // One problem besides the mirror-reduced one at a time (peak memory): the half-turn problem
+    // is dropped before the full-space check, and rebuilt (cheap) if its state is kept.
     let x = &relaxed.outcome.state.x;
     let half = relaxed.problem.half_turn_space(x)?;
+    let result = run(&half, x, iterations);
+    drop(half);
     let mut start = None;
-    if let Ok(outcome) = run(&half, x, iterations) {
+    if let Ok(outcome) = result {
         if outcome.state.energy <= relaxed.outcome.state.energy {
-            let lowest = full_space_check(&half, &protocol.settings, &outcome)?;
+            let s = &outcome.state;
+            let lowest = if protocol.settings.saddle_check {
+                relaxed
+                    .problem
+                    .full_space_lowest_eigenvalue(&s.x, &s.multipliers)?
+            } else {
+                None
+            };
             if !lowest.is_some_and(|l| l < 0.0) {
+                let half = relaxed.problem.half_turn_space(&s.x)?;
                 return Ok((half, outcome, lowest, true));
             }
             start = Some(outcome.state.x);
         }
     }
-    // One problem at a time (peak memory): the full-space one is built after the half-turn
-    // one is gone.
-    drop(half);
     let x = start.unwrap_or_else(|| x.clone());
     let full = relaxed.problem.full_space(&x)?;
     let outcome = run(&full, &x, iterations)?;

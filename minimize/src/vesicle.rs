@@ -103,38 +103,8 @@ impl MirrorSymmetry {
     /// assert!(m.representatives() * 4 >= c.surface.n_vertices());
     /// ```
     pub fn detect(positions: &[Vector3<f64>], tol: f64) -> Result<Self, MinimizeError> {
-        use std::collections::HashMap;
-        let cell = (tol * 10.0).max(1e-12);
-        let key = |p: &Vector3<f64>| {
-            (
-                (p.x / cell).round() as i64,
-                (p.y / cell).round() as i64,
-                (p.z / cell).round() as i64,
-            )
-        };
-        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
-        for (v, p) in positions.iter().enumerate() {
-            grid.entry(key(p)).or_default().push(v as u32);
-        }
-        let find = |q: Vector3<f64>| -> Option<u32> {
-            let (a, b, c) = key(&q);
-            let mut best: Option<(f64, u32)> = None;
-            for da in -1..=1 {
-                for db in -1..=1 {
-                    for dc in -1..=1 {
-                        if let Some(list) = grid.get(&(a + da, b + db, c + dc)) {
-                            for &v in list {
-                                let d = (positions[v as usize] - q).norm();
-                                if d <= tol && best.is_none_or(|(bd, _)| d < bd) {
-                                    best = Some((d, v));
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-            best.map(|(_, v)| v)
-        };
+        let grid = PointGrid::new(positions, tol);
+        let find = |q: Vector3<f64>| grid.find(q);
         let n = positions.len();
         let mut images = Vec::with_capacity(n);
         for (v, p) in positions.iter().enumerate() {
@@ -197,6 +167,79 @@ impl MirrorSymmetry {
             .filter(|(v, r)| **r as usize == *v)
             .count()
     }
+}
+
+/// Nearest-vertex lookup within a tolerance on a hash grid (symmetry detection).
+struct PointGrid<'a> {
+    positions: &'a [Vector3<f64>],
+    cell: f64,
+    tol: f64,
+    grid: std::collections::HashMap<(i64, i64, i64), Vec<u32>>,
+}
+
+impl<'a> PointGrid<'a> {
+    fn new(positions: &'a [Vector3<f64>], tol: f64) -> Self {
+        let cell = (tol * 10.0).max(1e-12);
+        let mut grid: std::collections::HashMap<(i64, i64, i64), Vec<u32>> =
+            std::collections::HashMap::new();
+        for (v, p) in positions.iter().enumerate() {
+            grid.entry(Self::key(cell, p)).or_default().push(v as u32);
+        }
+        Self {
+            positions,
+            cell,
+            tol,
+            grid,
+        }
+    }
+    fn key(cell: f64, p: &Vector3<f64>) -> (i64, i64, i64) {
+        (
+            (p.x / cell).round() as i64,
+            (p.y / cell).round() as i64,
+            (p.z / cell).round() as i64,
+        )
+    }
+    /// The vertex nearest to `q` within the tolerance.
+    fn find(&self, q: Vector3<f64>) -> Option<u32> {
+        let (a, b, c) = Self::key(self.cell, &q);
+        let mut best: Option<(f64, u32)> = None;
+        for da in -1..=1 {
+            for db in -1..=1 {
+                for dc in -1..=1 {
+                    if let Some(list) = self.grid.get(&(a + da, b + db, c + dc)) {
+                        for &v in list {
+                            let d = (self.positions[v as usize] - q).norm();
+                            if d <= self.tol && best.is_none_or(|(bd, _)| d < bd) {
+                                best = Some((d, v));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|(_, v)| v)
+    }
+}
+
+/// The image of every vertex under the half turn (x, y, z) → (−x, −y, z), found to within
+/// `tol`; an error if some vertex has none.
+fn half_turn_images(positions: &[Vector3<f64>], tol: f64) -> Result<Vec<u32>, MinimizeError> {
+    let grid = PointGrid::new(positions, tol);
+    positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| {
+            grid.find(Vector3::new(-p.x, -p.y, p.z))
+                .ok_or_else(|| MinimizeError::InvalidInput {
+                    field: "half-turn symmetry",
+                    value: format!(
+                        "vertex {v} at ({:.6}, {:.6}, {:.6}) has no image",
+                        p.x, p.y, p.z
+                    ),
+                    expected: "a mesh symmetric under (x, y, z) -> (-x, -y, z)",
+                })
+        })
+        .collect()
 }
 
 /// [`NormalFrames`] on the mirror-symmetric subspace (see
@@ -286,8 +329,7 @@ pub struct HalfTurnFrames {
 }
 
 impl HalfTurnFrames {
-    fn new(inner: NormalFrames, symmetry: &MirrorSymmetry) -> Self {
-        let image: Vec<u32> = symmetry.images.iter().map(|i| i[2]).collect();
+    fn new(inner: NormalFrames, image: Vec<u32>) -> Self {
         let owner = image
             .iter()
             .enumerate()
@@ -711,7 +753,7 @@ impl VesicleProblem {
                 }))?;
             }
             StepMode::NormalFluidHalfTurn => {
-                let symmetry = MirrorSymmetry::detect(surface.positions(), 1e-9)?;
+                let images = half_turn_images(surface.positions(), 1e-9)?;
                 let frames = NormalFrames::on(surface);
                 let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
                 let mut gauge = if solid.iter().filter(|s| **s).count() >= 3 {
@@ -724,7 +766,7 @@ impl VesicleProblem {
                 for (f, t, scale) in [gauge.swap_remove(5), gauge.swap_remove(2)] {
                     problem.add_constraint_with_scale("rigid gauge", Box::new(f), t, scale)?;
                 }
-                problem.set_step_frames(Box::new(HalfTurnFrames::new(frames, &symmetry)))?;
+                problem.set_step_frames(Box::new(HalfTurnFrames::new(frames, images)))?;
             }
             StepMode::NormalFluid | StepMode::NormalFluidSolidGauge => {
                 let frames = NormalFrames::on(surface);
