@@ -621,9 +621,11 @@ fn polish_saddle(
     // One problem besides the mirror-reduced one at a time (peak memory): the half-turn problem
     // is dropped before the full-space check, and rebuilt (cheap) if its state is kept.
     let x = &relaxed.outcome.state.x;
-    let half = relaxed.problem.half_turn_space(x)?;
-    let result = run(&half, x, iterations);
-    drop(half);
+    // A mesh without the half turn goes to the full space directly.
+    let result = relaxed
+        .problem
+        .half_turn_space(x)
+        .and_then(|half| run(&half, x, iterations));
     let mut start = None;
     if let Ok(outcome) = result {
         if outcome.state.energy <= relaxed.outcome.state.energy {
