@@ -335,13 +335,13 @@ impl Assembly {
 /// e and group element g, so Σ\_e w\_e Tᵀ H\_e T is the reduced Hessian Tᵀ H T.
 pub(crate) fn orbit_weights(elements: &[Vec<u32>], images: &[Vec<u32>]) -> Option<Vec<f64>> {
     use std::collections::HashMap;
-    let key = |vs: &mut Vec<u32>| {
+    let key = |mut vs: Vec<u32>| {
         vs.sort_unstable();
-        vs.clone()
+        vs
     };
     let mut index: HashMap<Vec<u32>, usize> = HashMap::with_capacity(elements.len());
     for (e, vs) in elements.iter().enumerate() {
-        if index.insert(key(&mut vs.clone()), e).is_some() {
+        if index.insert(key(vs.clone()), e).is_some() {
             return None;
         }
     }
@@ -354,11 +354,11 @@ pub(crate) fn orbit_weights(elements: &[Vec<u32>], images: &[Vec<u32>]) -> Optio
         members.clear();
         members.push(e);
         for g in images {
-            let mut image: Vec<u32> = elements[e]
+            let image: Vec<u32> = elements[e]
                 .iter()
                 .map(|&v| g.get(v as usize).copied())
                 .collect::<Option<_>>()?;
-            let m = *index.get(&key(&mut image))?;
+            let m = *index.get(&key(image))?;
             if !members.contains(&m) {
                 members.push(m);
             }

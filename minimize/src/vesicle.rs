@@ -104,7 +104,7 @@ impl MirrorSymmetry {
     /// ```
     pub fn detect(positions: &[Vector3<f64>], tol: f64) -> Result<Self, MinimizeError> {
         let grid = PointGrid::new(positions, tol);
-        let find = |q: Vector3<f64>| grid.find(q);
+        let find = |q| grid.find(q);
         let n = positions.len();
         let mut images = Vec::with_capacity(n);
         for (v, p) in positions.iter().enumerate() {
@@ -166,6 +166,21 @@ impl MirrorSymmetry {
             .enumerate()
             .filter(|(v, r)| **r as usize == *v)
             .count()
+    }
+}
+
+/// The six linear constraints holding the solid's rigid motion at `x` (translations x, y, z,
+/// then rotations about x, y, z), or the whole vesicle's when fewer than three vertices are
+/// solid.
+fn solid_gauge(
+    x: &[f64],
+    frames: &NormalFrames,
+) -> Result<Vec<(crate::LinearFunction, f64, f64)>, MinimizeError> {
+    let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
+    if solid.iter().filter(|s| **s).count() >= 3 {
+        crate::gauge::rigid_body_constraints_on(x, &solid)
+    } else {
+        rigid_body_constraints(x)
     }
 }
 
@@ -755,12 +770,7 @@ impl VesicleProblem {
             StepMode::NormalFluidHalfTurn => {
                 let images = half_turn_images(surface.positions(), 1e-9)?;
                 let frames = NormalFrames::on(surface);
-                let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
-                let mut gauge = if solid.iter().filter(|s| **s).count() >= 3 {
-                    crate::gauge::rigid_body_constraints_on(&x, &solid)?
-                } else {
-                    rigid_body_constraints(&x)?
-                };
+                let mut gauge = solid_gauge(&x, &frames)?;
                 // Translations x, y, z, then rotations about x, y, z: the half turn keeps the
                 // translation along z and the rotation about z.
                 for (f, t, scale) in [gauge.swap_remove(5), gauge.swap_remove(2)] {
@@ -770,11 +780,8 @@ impl VesicleProblem {
             }
             StepMode::NormalFluid | StepMode::NormalFluidSolidGauge => {
                 let frames = NormalFrames::on(surface);
-                let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
-                let gauge = if mode == StepMode::NormalFluidSolidGauge
-                    && solid.iter().filter(|s| **s).count() >= 3
-                {
-                    crate::gauge::rigid_body_constraints_on(&x, &solid)?
+                let gauge = if mode == StepMode::NormalFluidSolidGauge {
+                    solid_gauge(&x, &frames)?
                 } else {
                     rigid_body_constraints(&x)?
                 };
@@ -855,17 +862,16 @@ impl VesicleProblem {
             .map_err(|e| MinimizeError::Mesh {
                 reason: e.to_string(),
             })?;
-        let mut full =
-            Self::with_step_mode(&surface, &self.reference, &self.parameters, 0.5, mode)?;
+        let mut out = Self::with_step_mode(&surface, &self.reference, &self.parameters, 0.5, mode)?;
         for &i in self.area_indices.iter().chain([&self.volume_index]) {
-            full.problem
+            out.problem
                 .set_target(i, self.problem.constraints()[i].target)?;
         }
-        full.total_area = self.total_area;
+        out.total_area = self.total_area;
         if let Some((idx, _)) = self.strain {
-            full.set_young_modulus(self.problem.terms()[idx].weight)?;
+            out.set_young_modulus(self.problem.terms()[idx].weight)?;
         }
-        Ok(full)
+        Ok(out)
     }
 
     /// Sets Y (stiffness continuation); no effect on a fluid vesicle.
