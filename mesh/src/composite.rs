@@ -88,6 +88,70 @@ impl CompositeSpec {
         self.with_outline_edge(0.6 * t_over_r.max(0.0).sqrt() / 3.0)
     }
 
+    /// Background edge length h_bg of the target facet count (equilateral facets on 4πR²).
+    fn background_edge(&self) -> f64 {
+        (16.0 * PI / (3.0f64.sqrt() * self.target_facets as f64)).sqrt()
+    }
+
+    /// Outline edge h0: the explicit one, or `min(h_bg/2, P/96)` with P the perimeter of
+    /// `outline`; never above h_bg.
+    fn outline_edge_for(&self, outline: &Outline) -> f64 {
+        let h_bg = self.background_edge();
+        self.outline_edge
+            .unwrap_or_else(|| (0.5 * h_bg).min(outline.perimeter() / 96.0))
+            .min(h_bg)
+    }
+
+    /// The edge length at the outline, h0, that [`composite_vesicle`] builds this spec with
+    /// (the generated mesh's [`CompositeMesh::outline_edge`] is h0 times the final rescaling
+    /// of the area to 4πR², a fraction of a percent).
+    ///
+    /// ```
+    /// let spec = mesh::CompositeSpec::new(1.0, 0.02, 2500);
+    /// let h0 = spec.resolved_outline_edge().unwrap();
+    /// let meshed = mesh::composite_vesicle(&spec).unwrap().outline_edge;
+    /// assert!((meshed / h0 - 1.0).abs() < 1e-2);
+    /// ```
+    pub fn resolved_outline_edge(&self) -> Result<f64> {
+        self.validate()?;
+        let guess = Outline::with_area(self.alpha, self.phi_s * 4.0 * PI)?;
+        Ok(self.outline_edge_for(&guess))
+    }
+
+    /// The spec refined uniformly by `s ≥ 1`: every edge-length target divided by s
+    /// (outline edge h0/s with h0 this spec's [`resolved_outline_edge`](Self::resolved_outline_edge),
+    /// grading γ/s, background target facets × s²). Facet counts grow by about s², and
+    /// h0/s is a true mesh size for a convergence study; refining the background alone
+    /// leaves the graded band along the outline as it is, which sets a floor.
+    ///
+    /// ```
+    /// let spec = mesh::CompositeSpec::new(1.4, 0.02, 800);
+    /// let fine = spec.uniformly_refined(2.0).unwrap();
+    /// assert_eq!(fine.target_facets, 3200);
+    /// assert!((fine.grading - spec.grading / 2.0).abs() < 1e-15);
+    /// // γ/s leaves the valid range [0.05, 1] beyond s = 5 at the default γ = 0.25
+    /// assert!(spec.uniformly_refined(8.0).is_err());
+    /// assert!(spec.uniformly_refined(0.5).is_err());
+    /// ```
+    pub fn uniformly_refined(&self, s: f64) -> Result<Self> {
+        if !(s.is_finite() && s >= 1.0) {
+            return Err(MeshError::OutOfRange {
+                field: "refinement factor",
+                value: s,
+                range: "[1, inf)",
+            });
+        }
+        let h0 = self.resolved_outline_edge()?;
+        let refined = Self {
+            target_facets: (self.target_facets as f64 * s * s).round() as usize,
+            outline_edge: Some(h0 / s),
+            grading: self.grading / s,
+            ..self.clone()
+        };
+        refined.validate()?;
+        Ok(refined)
+    }
+
     /// Checks every field against its valid range.
     pub fn validate(&self) -> Result<()> {
         let check = |ok: bool, field: &'static str, value: f64, range: &'static str| {
@@ -287,11 +351,8 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     let guess = Outline::with_area(spec.alpha, spec.phi_s * a_total)?;
     let lay = layout(guess.outer_radius(), spec)?;
     let rho = lay.rho;
-    let h_bg = (16.0 * PI / (3.0f64.sqrt() * spec.target_facets as f64)).sqrt();
-    let h0 = spec
-        .outline_edge
-        .unwrap_or_else(|| (0.5 * h_bg).min(guess.perimeter() / 96.0))
-        .min(h_bg);
+    let h_bg = spec.background_edge();
+    let h0 = spec.outline_edge_for(&guess);
     let gamma = spec.grading;
     let wedge = PI / 6.0;
 

@@ -270,3 +270,30 @@ fn reference_metric_is_the_flat_unstrained_solid() {
         geometry::form_factors(&m.reference_positions, m.surface.triangles()[f])
     );
 }
+
+/// Uniform refinement for convergence studies (issue 6, "Mesh convergence"): every edge
+/// target is divided by s, so the facet count grows by about s² (the band included, unlike
+/// a refinement of the background alone) and the outline edge is h0/s.
+#[test]
+fn uniform_refinement_scales_the_whole_size_field() {
+    let spec = mesh::CompositeSpec::new(1.4, 0.02, 800);
+    let coarse = mesh::composite_vesicle(&spec).unwrap();
+    let h0 = spec.resolved_outline_edge().unwrap();
+    assert!((coarse.outline_edge / h0 - 1.0).abs() < 1e-2);
+    let same = mesh::composite_vesicle(&spec.uniformly_refined(1.0).unwrap()).unwrap();
+    assert_eq!(same.surface.n_facets(), coarse.surface.n_facets());
+    for s in [2f64.sqrt(), 2.0] {
+        let fine = mesh::composite_vesicle(&spec.uniformly_refined(s).unwrap()).unwrap();
+        assert!((fine.outline_edge * s / coarse.outline_edge - 1.0).abs() < 1e-2);
+        let ratio = fine.surface.n_facets() as f64 / coarse.surface.n_facets() as f64;
+        assert!(
+            (0.8 * s * s..1.25 * s * s).contains(&ratio),
+            "s = {s}: facets grow by {ratio}"
+        );
+        check_composite(&fine, 0.02);
+    }
+    // Refining the background alone leaves the band: far fewer new facets.
+    let background = mesh::CompositeSpec::new(1.4, 0.02, 3200);
+    let b = mesh::composite_vesicle(&background).unwrap();
+    assert!((b.surface.n_facets() as f64) < 0.8 * 4.0 * coarse.surface.n_facets() as f64);
+}

@@ -8,6 +8,14 @@
 //! discretisation error of the finest level.
 //!
 //! `cargo run --release -p minimize --example mesh_convergence -- alpha phi_s v t_over_r target1 target2 target3`
+//! refines the background only (the outline band keeps its default edge, which sets a
+//! floor: the levels then differ by only 1.2-1.4× in facets).
+//!
+//! `cargo run --release -p minimize --example mesh_convergence -- alpha phi_s v t_over_r --uniform target [s2 s3]`
+//! refines uniformly: level k scales the whole size field by 1/s_k (background target × s_k²,
+//! outline edge h0/s_k and grading γ/s_k, with h0 the default outline edge of `target`:
+//! [`mesh::CompositeSpec::uniformly_refined`];
+//! default s = 1, √2, 2), so that h = h0/s is a true mesh size and facets grow by s_k².
 
 use minimize::{relax_composite, Protocol};
 
@@ -34,30 +42,57 @@ fn observed_order(h: [f64; 3], e: [f64; 3]) -> Option<f64> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let a: Vec<f64> = std::env::args()
-        .skip(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let uniform = args.iter().any(|a| a == "--uniform");
+    let a: Vec<f64> = args
+        .iter()
+        .filter(|a| *a != "--uniform")
         .map(|s| s.parse())
         .collect::<Result<_, _>>()?;
-    if a.len() != 7 {
-        return Err("usage: alpha phi_s v t_over_r target1 target2 target3".into());
+    let usage = "usage: alpha phi_s v t_over_r target1 target2 target3 \
+                 | alpha phi_s v t_over_r --uniform target [s2 s3]";
+    if a.len() < 5 || (!uniform && a.len() != 7) || (uniform && a.len() != 5 && a.len() != 7) {
+        return Err(usage.into());
     }
     let (alpha, phi, v, t) = (a[0], a[1], a[2], a[3]);
+    // Each level's spec, and its mesh size in units of the first level's (uniform) or
+    // √(4π/N) (background only).
+    let base = mesh::CompositeSpec::new(alpha, phi, a[4] as usize);
+    let specs: Vec<(mesh::CompositeSpec, Option<f64>)> = if uniform {
+        let h0 = base.resolved_outline_edge()?;
+        let s = if a.len() == 7 {
+            [1.0, a[5], a[6]]
+        } else {
+            [1.0, 2f64.sqrt(), 2.0]
+        };
+        s.iter()
+            .map(|&s| Ok((base.uniformly_refined(s)?, Some(h0 / s))))
+            .collect::<Result<_, mesh::MeshError>>()?
+    } else {
+        a[4..]
+            .iter()
+            .map(|&n| (mesh::CompositeSpec::new(alpha, phi, n as usize), None))
+            .collect()
+    };
     let mut h = [0.0; 3];
     let mut e = [0.0; 3];
-    for (k, &target) in a[4..].iter().enumerate() {
-        let p = Protocol::new(
-            mesh::CompositeSpec::new(alpha, phi, target as usize),
-            t,
-            0.4,
-            v,
-        );
+    for (k, (spec, size)) in specs.into_iter().enumerate() {
+        let p = Protocol::new(spec, t, 0.4, v);
         let r = relax_composite(&p, &mut |_| {})?;
         let n = r.mesh.surface.n_facets() as f64;
-        h[k] = (4.0 * std::f64::consts::PI / n).sqrt();
+        h[k] = size.unwrap_or((4.0 * std::f64::consts::PI / n).sqrt());
         e[k] = r.report.energy_over_8pi_b;
         println!(
-            "facets {n} h {:.4} E/8πB {:.8} step {:.1e} full-space lowest {:?} {:.1}s",
-            h[k], e[k], r.outcome.state.step, r.full_space_lowest_eigenvalue, r.seconds
+            "facets {n} h {:.4} E/8πB {:.8} step {:.1e} full-space lowest {:?} polish {} {:.1}s",
+            h[k],
+            e[k],
+            r.outcome.state.step,
+            r.full_space_lowest_eigenvalue,
+            r.polish.as_ref().map_or("-".to_string(), |p| format!(
+                "{} its from {:.8}",
+                p.iterations, p.mirrored_energy_over_8pi_b
+            )),
+            r.seconds
         );
     }
     match observed_order(h, e) {
