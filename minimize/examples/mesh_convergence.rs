@@ -1,11 +1,6 @@
 //! Mesh convergence of one composite point (issue 6, "Mesh convergence"): the same
 //! (α, φs, v̄, t/R) at three resolutions, the observed order p and the Richardson
-//! extrapolation E∞ with its error estimate.
-//!
-//! With h = √(4π/N) the mean edge length of N facets and E(h) = E∞ + C hᵖ, three
-//! levels give p from (E₁ − E₂)/(E₂ − E₃) = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ) (bisection on
-//! p ∈ [0.25, 6]); then E∞ = E₃ − (E₂ − E₃) h₃ᵖ/(h₂ᵖ − h₃ᵖ), and |E₃ − E∞| is the
-//! discretisation error of the finest level.
+//! extrapolation E∞ with its error estimate ([`minimize::richardson`]).
 //!
 //! `cargo run --release -p minimize --example mesh_convergence -- alpha phi_s v t_over_r target1 target2 target3`
 //! refines the background only (the outline band keeps its default edge, which sets a
@@ -18,28 +13,6 @@
 //! default s = 1, √2, 2), so that h = h0/s is a true mesh size and facets grow by s_k².
 
 use minimize::{relax_composite, Protocol};
-
-/// Order p from three levels (None when the differences do not decrease monotonically).
-fn observed_order(h: [f64; 3], e: [f64; 3]) -> Option<f64> {
-    let q = (e[0] - e[1]) / (e[1] - e[2]);
-    if !(q.is_finite() && q > 0.0) {
-        return None;
-    }
-    let f = |p: f64| (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p)) - q;
-    let (mut lo, mut hi) = (0.25, 6.0);
-    if f(lo) * f(hi) > 0.0 {
-        return None;
-    }
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if f(lo) * f(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -95,30 +68,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.seconds
         );
     }
-    match observed_order(h, e) {
-        Some(p) => {
-            let e_inf = e[2] - (e[1] - e[2]) * h[2].powf(p) / (h[1].powf(p) - h[2].powf(p));
-            println!(
-                "observed order {p:.2}; E∞/8πB = {e_inf:.8}; error of the finest level {:.2e}",
-                (e[2] - e_inf).abs()
-            );
-        }
-        None => {
-            let q = (e[0] - e[1]) / (e[1] - e[2]);
-            let why = if q.is_finite() && q > 0.0 {
-                "monotone, but the observed order is outside [0.25, 6] (pre-asymptotic levels)"
-            } else {
-                "the differences change sign (no monotone convergence)"
-            };
-            println!(
-                "{why}: differences {:.2e}, {:.2e}; error estimate |E₂ − E₃| = {:.2e}; with order 2, \
-                 E∞/8πB = {:.8}",
-                e[0] - e[1],
-                e[1] - e[2],
-                (e[1] - e[2]).abs(),
-                e[2] - (e[1] - e[2]) * h[2].powi(2) / (h[1].powi(2) - h[2].powi(2))
-            )
-        }
+    let r = minimize::richardson(&h, &e)?;
+    match r.observed_order {
+        Some(p) => println!(
+            "observed order {p:.2}; E∞/8πB = {:.8}; error of the finest level {:.2e}",
+            r.extrapolated, r.error_estimate
+        ),
+        None => println!(
+            "not asymptotic (differences {:.2e}, {:.2e}: of opposite sign, or an order outside [0.25, 6]); \
+             with order 2, E∞/8πB = {:.8}, error estimate {:.2e} (at least |E₂ − E₃|)",
+            e[0] - e[1],
+            e[1] - e[2],
+            r.extrapolated,
+            r.error_estimate
+        ),
     }
     Ok(())
 }

@@ -57,6 +57,7 @@ mod kkt;
 mod pattern;
 mod problem;
 mod protocol;
+mod richardson;
 mod solver;
 pub mod vesicle;
 
@@ -73,6 +74,7 @@ pub use protocol::{
     relax_composite, BranchTension, Polish, Progress, Protocol, Relaxation, Stage, StageRecord,
     Start,
 };
+pub use richardson::{richardson, Richardson};
 pub use solver::{
     Counts, FrameUpdates, IterationRecord, Minimizer, Outcome, RestorationMetric, Settings, State,
     StepKind,

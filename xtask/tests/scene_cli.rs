@@ -312,9 +312,83 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
     std::fs::remove_file(&mesh_out).unwrap();
 }
 
+/// `[mesh] refinements`: the base mesh and a uniformly refined one (s = 1.5, about 2.25 times the facets), and the
+/// Richardson estimate of issue 6's "Mesh convergence" (order 2 with two levels) in the JSON.
+#[test]
+fn refinements_give_a_richardson_error_bar() {
+    let out = xtask()
+        .arg(scenes_dir().join("composite-vesicle-convergence.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let c = &v["vesicle"]["mesh_convergence"];
+    let levels = c["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), 2, "{c}");
+    let f = |i: usize, k: &str| levels[i][k].as_f64().unwrap();
+    assert_eq!(f(0, "refinement"), 1.0);
+    assert_eq!(f(1, "refinement"), 1.5);
+    assert!((f(0, "outline_edge") / f(1, "outline_edge") - 1.5).abs() < 1e-12);
+    let ratio = f(1, "facets") / f(0, "facets");
+    assert!((1.8..2.8).contains(&ratio), "facet ratio {ratio}");
+    // The base level is the scene's own result.
+    assert_eq!(
+        f(0, "energy_over_8pi_b"),
+        v["vesicle"]["energy_over_8pi_b"].as_f64().unwrap()
+    );
+    // Order 2 over h = h0/s: E∞ = E₂ + (E₂ − E₁)/(1.5² − 1), error at least |E₂ − E₁|.
+    let (e1, e2) = (f(0, "energy_over_8pi_b"), f(1, "energy_over_8pi_b"));
+    assert!(c["observed_order"].is_null());
+    assert_eq!(c["order"].as_f64().unwrap(), 2.0);
+    let e_inf = c["extrapolated_energy_over_8pi_b"].as_f64().unwrap();
+    assert!((e_inf - (e2 + (e2 - e1) / 1.25)).abs() < 1e-12, "{e_inf}");
+    assert!(c["energy_error_estimate"].as_f64().unwrap() >= (e2 - e1).abs());
+    // Without refinements the key is absent.
+    let out = xtask()
+        .arg(scenes_dir().join("fluid-vesicle-prolate.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["vesicle"].get("mesh_convergence").is_none());
+}
+
 #[test]
 fn bad_vesicle_inputs_are_rejected() {
     let base = "[membrane]\ndppc_wt_percent = 50.0\n";
+    let composite =
+        "[vesicle]\nreduced_volume = 0.99\n[domain]\nsolid_area_fraction = 0.02\n[mesh]\n";
+    let refinements = [
+        (
+            "[vesicle]\nreduced_volume = 0.9\n[mesh]\nrefinements = [2.0]\n".to_string(),
+            "solid_area_fraction > 0",
+        ),
+        (format!("{composite}refinements = [0.5]\n"), "(1, 5]"),
+        (
+            format!("{composite}refinements = [2.0, 1.5]\n"),
+            "increasing",
+        ),
+        (
+            format!("{composite}refinements = [1.5, 2.0, 3.0]\n"),
+            "one or two",
+        ),
+        (
+            format!("{composite}facets = 100000\nrefinements = [2.0]\n"),
+            "200000",
+        ),
+    ];
+    for (i, (extra, needle)) in refinements.iter().enumerate() {
+        let out = run_text(
+            &format!("bad-refinement-{i}.toml"),
+            &format!("{base}{extra}"),
+        );
+        assert_bad(&out, &["mesh.refinements", needle]);
+    }
     let cases: [(&str, &[&str]); 5] = [
         (
             "[vesicle]\nreduced_volume = 1.0\n",

@@ -285,6 +285,25 @@ pub fn summary(out: &SceneOutput) -> String {
             v.facets,
             v.seconds
         ));
+        if let Some(c) = &v.mesh_convergence {
+            for l in &c.levels {
+                s.push_str(&format!(
+                    "  mesh s = {:.3} (outline edge {:.4}): {} facets, E/8πB = {:.8}, {:.1} s\n",
+                    l.refinement, l.outline_edge, l.facets, l.energy_over_8pi_b, l.seconds
+                ));
+            }
+            s.push_str(&format!(
+                "  Richardson (order {:.2}{}): E∞/8πB = {:.8} ± {:.2e}\n",
+                c.order,
+                if c.observed_order.is_some() {
+                    ", observed"
+                } else {
+                    ", assumed"
+                },
+                c.extrapolated_energy_over_8pi_b,
+                c.energy_error_estimate
+            ));
+        }
     }
     if let Some(w) = &out.sweep {
         s.push_str(&w.summary());

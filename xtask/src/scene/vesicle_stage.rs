@@ -29,6 +29,10 @@ pub struct DomainSection {
 pub struct MeshSection {
     /// Target (background) facet count, [500, 200000].
     pub facets: Option<usize>,
+    /// Uniform refinement factors s of extra levels for a Richardson error estimate (one or two,
+    /// each in (1, 5], increasing; composite vesicles only): every edge target of the mesh divided
+    /// by s ([`mesh::CompositeSpec::uniformly_refined`]).
+    pub refinements: Option<Vec<f64>>,
 }
 
 /// `[elasticity]`.
@@ -68,8 +72,43 @@ pub struct VesicleOutput {
     pub iterations: usize,
     /// Facets of the mesh.
     pub facets: usize,
-    /// Wall time, seconds.
+    /// Wall time, seconds (all levels).
     pub seconds: f64,
+    /// The Richardson estimate over the base mesh and the `mesh.refinements` levels (absent without them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh_convergence: Option<MeshConvergenceOutput>,
+}
+
+/// One mesh level of `mesh_convergence`.
+#[derive(Debug, Clone, Serialize)]
+pub struct MeshLevel {
+    /// Uniform refinement factor s (1 for the base mesh).
+    pub refinement: f64,
+    /// Edge target at the outline, h0/s: the level's mesh size.
+    pub outline_edge: f64,
+    /// Facets of the level's mesh.
+    pub facets: usize,
+    /// E/(8πB) of the level.
+    pub energy_over_8pi_b: f64,
+    /// Full-space lowest constrained eigenvalue of the level (null if not computed).
+    pub lowest_eigenvalue: Option<f64>,
+    /// Wall time of the level, seconds.
+    pub seconds: f64,
+}
+
+/// Richardson extrapolation over the levels ([`minimize::richardson`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct MeshConvergenceOutput {
+    /// The levels, coarse to fine.
+    pub levels: Vec<MeshLevel>,
+    /// The order observed from three monotone levels (null: two levels, or not asymptotic).
+    pub observed_order: Option<f64>,
+    /// The order used (the observed one, else 2).
+    pub order: f64,
+    /// E∞/(8πB).
+    pub extrapolated_energy_over_8pi_b: f64,
+    /// Discretisation error of the finest level's energy.
+    pub energy_error_estimate: f64,
 }
 
 pub(crate) struct VesicleInputs<'a> {
@@ -102,6 +141,40 @@ impl VesicleInputs<'_> {
         if !(500..=200_000).contains(&facets) {
             return Err(ctx.invalid("mesh.facets", facets, "must be in [500, 200000]"));
         }
+        let refinements = self
+            .mesh
+            .and_then(|m| m.refinements.clone())
+            .unwrap_or_default();
+        if !refinements.is_empty() {
+            let listed = format!("{refinements:?}");
+            if phi == 0.0 {
+                return Err(ctx.invalid(
+                    "mesh.refinements",
+                    listed,
+                    "needs a composite vesicle (domain.solid_area_fraction > 0): the fluid sphere's mesh has no \
+                     outline band to refine",
+                ));
+            }
+            let increasing = refinements.windows(2).all(|w| w[1] > w[0]);
+            if refinements.len() > 2
+                || !increasing
+                || !refinements.iter().all(|s| *s > 1.0 && *s <= 5.0)
+            {
+                return Err(ctx.invalid(
+                    "mesh.refinements",
+                    listed,
+                    "one or two factors, each in (1, 5], increasing",
+                ));
+            }
+            let finest = refinements[refinements.len() - 1];
+            if facets as f64 * finest * finest > 200_000.0 {
+                return Err(ctx.invalid(
+                    "mesh.refinements",
+                    listed,
+                    "must keep mesh.facets · s² at most 200000",
+                ));
+            }
+        }
         let e = self.elasticity.cloned().unwrap_or_default();
         let t = ctx.in_closed(
             "elasticity.thickness_over_radius",
@@ -128,24 +201,66 @@ impl VesicleInputs<'_> {
         let start = Instant::now();
         let compute =
             |e: minimize::MinimizeError| XtaskError::Compute(format!("vesicle minimisation: {e}"));
+        let mut levels = Vec::new();
         let (surface, x, report, outcome, iterations) = if phi == 0.0 {
             let (surface, problem, outcome) = relax_fluid(facets, v).map_err(compute)?;
             let report = problem.report(&outcome.state.x).map_err(compute)?;
             let it = outcome.iterations;
             (surface, outcome.state.x.clone(), report, outcome, it)
         } else {
-            let protocol = Protocol::new(mesh::CompositeSpec::new(alpha, phi, facets), t, nu, v);
-            let r = relax_composite(&protocol, &mut |p| {
-                if let Progress::Stage(s) = p {
-                    eprintln!(
-                        "[vesicle] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
-                        s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
-                    );
-                }
-            })
-            .map_err(compute)?;
+            let spec = mesh::CompositeSpec::new(alpha, phi, facets);
+            let h0 = spec
+                .resolved_outline_edge()
+                .map_err(|e| XtaskError::Compute(format!("vesicle mesh: {e}")))?;
+            let relax = |spec: mesh::CompositeSpec, label: &str| {
+                let t0 = Instant::now();
+                let protocol = Protocol::new(spec, t, nu, v);
+                let r = relax_composite(&protocol, &mut |p| {
+                    if let Progress::Stage(s) = p {
+                        eprintln!(
+                            "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
+                            s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
+                        );
+                    }
+                })
+                .map_err(compute)?;
+                Ok::<_, XtaskError>((r, t0.elapsed().as_secs_f64()))
+            };
+            let level = |r: &minimize::Relaxation, s: f64, seconds: f64| MeshLevel {
+                refinement: s,
+                outline_edge: h0 / s,
+                facets: r.mesh.surface.n_facets(),
+                energy_over_8pi_b: r.report.energy_over_8pi_b,
+                lowest_eigenvalue: r.full_space_lowest_eigenvalue,
+                seconds,
+            };
+            let (r, seconds) = relax(spec.clone(), "")?;
+            if !refinements.is_empty() {
+                levels.push(level(&r, 1.0, seconds));
+            }
+            for &s in &refinements {
+                let fine = spec
+                    .uniformly_refined(s)
+                    .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
+                let (rf, seconds) = relax(fine, &format!(" s = {s}"))?;
+                levels.push(level(&rf, s, seconds));
+            }
             let x = r.outcome.state.x.clone();
             (r.mesh.surface.clone(), x, r.report, r.outcome, r.iterations)
+        };
+        let mesh_convergence = if levels.is_empty() {
+            None
+        } else {
+            let h: Vec<f64> = levels.iter().map(|l| l.outline_edge).collect();
+            let e: Vec<f64> = levels.iter().map(|l| l.energy_over_8pi_b).collect();
+            let r = minimize::richardson(&h, &e).map_err(compute)?;
+            Some(MeshConvergenceOutput {
+                levels,
+                observed_order: r.observed_order,
+                order: r.order,
+                extrapolated_energy_over_8pi_b: r.extrapolated,
+                energy_error_estimate: r.error_estimate,
+            })
         };
         if let Some(p) = self.mesh_out {
             write_mesh(p, &surface, &x)?;
@@ -173,6 +288,7 @@ impl VesicleInputs<'_> {
             iterations,
             facets: surface.n_facets(),
             seconds: start.elapsed().as_secs_f64(),
+            mesh_convergence,
         })
     }
 }

@@ -1,0 +1,163 @@
+//! Richardson extrapolation of energies computed at two or three mesh sizes (issue 6,
+//! "Mesh convergence": each reported energy carries its discretisation error).
+//!
+//! With E(h) = E∞ + C hᵖ, three levels h₁ > h₂ > h₃ give the observed order p from
+//! (E₁ − E₂)/(E₂ − E₃) = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ) (bisection on p ∈ [0.25, 6]) and
+//! E∞ = E₃ + (E₃ − E₂) h₃ᵖ/(h₂ᵖ − h₃ᵖ); the error of the finest energy is |E₃ − E∞|.
+//! Two levels, or three whose differences change sign or give p outside [0.25, 6] (the
+//! levels are not yet asymptotic), extrapolate with p = 2, the order of the discrete
+//! bending and strain energies on smooth surfaces, and the error estimate is then the
+//! larger of |E_finest − E∞| and the last difference |E_{n−1} − E_n|, so that it is never
+//! smaller than what the data show.
+
+use crate::error::MinimizeError;
+
+/// Smallest and largest order accepted as observed.
+const ORDERS: (f64, f64) = (0.25, 6.0);
+
+/// The extrapolated energy and the discretisation error of the finest level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Richardson {
+    /// The order observed from three levels, when they are monotone with p in [0.25, 6].
+    pub observed_order: Option<f64>,
+    /// The order of the extrapolation: the observed one, else 2.
+    pub order: f64,
+    /// E∞.
+    pub extrapolated: f64,
+    /// The discretisation error of the finest level (see the module documentation).
+    pub error_estimate: f64,
+}
+
+/// Richardson extrapolation of `energies` at mesh sizes `sizes` (two or three levels,
+/// coarse to fine: sizes strictly decreasing and positive, energies finite).
+///
+/// ```
+/// // E(h) = 1 + 0.5 h³ at h = 0.4, 0.2, 0.1: order 3 and E∞ = 1 are recovered
+/// let h = [0.4, 0.2, 0.1];
+/// let e: Vec<f64> = h.iter().map(|h: &f64| 1.0 + 0.5 * h.powi(3)).collect();
+/// let r = minimize::richardson(&h, &e).unwrap();
+/// assert!((r.observed_order.unwrap() - 3.0).abs() < 1e-9);
+/// assert!((r.extrapolated - 1.0).abs() < 1e-12);
+/// assert!((r.error_estimate - 0.5e-3).abs() < 1e-12);
+/// ```
+pub fn richardson(sizes: &[f64], energies: &[f64]) -> Result<Richardson, MinimizeError> {
+    let invalid = |field: &'static str, value: String, expected: &'static str| {
+        Err(MinimizeError::InvalidInput {
+            field,
+            value,
+            expected,
+        })
+    };
+    if !(2..=3).contains(&sizes.len()) || energies.len() != sizes.len() {
+        return invalid(
+            "mesh levels",
+            format!("{} sizes, {} energies", sizes.len(), energies.len()),
+            "two or three levels, one energy per size",
+        );
+    }
+    if !sizes.iter().all(|h| h.is_finite() && *h > 0.0) || sizes.windows(2).any(|w| w[1] >= w[0]) {
+        return invalid(
+            "mesh sizes",
+            format!("{sizes:?}"),
+            "positive and strictly decreasing (coarse to fine)",
+        );
+    }
+    if !energies.iter().all(|e| e.is_finite()) {
+        return invalid("energies", format!("{energies:?}"), "finite");
+    }
+    let n = sizes.len();
+    let (h, e) = (sizes, energies);
+    let observed_order = if n == 3 {
+        observed_order([h[0], h[1], h[2]], [e[0], e[1], e[2]])
+    } else {
+        None
+    };
+    let order = observed_order.unwrap_or(2.0);
+    let (hc, hf) = (h[n - 2].powf(order), h[n - 1].powf(order));
+    let extrapolated = e[n - 1] + (e[n - 1] - e[n - 2]) * hf / (hc - hf);
+    let mut error_estimate = (e[n - 1] - extrapolated).abs();
+    if observed_order.is_none() {
+        error_estimate = error_estimate.max((e[n - 1] - e[n - 2]).abs());
+    }
+    Ok(Richardson {
+        observed_order,
+        order,
+        extrapolated,
+        error_estimate,
+    })
+}
+
+/// The order p of three levels, if their differences have one sign and p is in [0.25, 6].
+fn observed_order(h: [f64; 3], e: [f64; 3]) -> Option<f64> {
+    let q = (e[0] - e[1]) / (e[1] - e[2]);
+    if !(q.is_finite() && q > 0.0) {
+        return None;
+    }
+    let f = |p: f64| (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p)) - q;
+    let (mut lo, mut hi) = ORDERS;
+    if f(lo) * f(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two levels extrapolate with order 2 and report at least the last difference.
+    #[test]
+    fn two_levels_use_order_two() {
+        let h = [0.2, 0.1];
+        let e = [1.0 + 0.3 * 0.04, 1.0 + 0.3 * 0.01];
+        let r = richardson(&h, &e).unwrap();
+        assert_eq!(r.observed_order, None);
+        assert_eq!(r.order, 2.0);
+        assert!((r.extrapolated - 1.0).abs() < 1e-14);
+        assert!((r.error_estimate - (e[1] - e[0]).abs()).abs() < 1e-15);
+    }
+
+    /// Non-monotone levels are not asymptotic: no observed order, and the error bar covers
+    /// the last difference.
+    #[test]
+    fn non_monotone_levels_have_no_observed_order() {
+        // measured: α = 1.4, φs = 0.02, v̄ = 0.985 at s = 1, 2, 4
+        let h = [0.0227, 0.01135, 0.005675];
+        let e = [1.03403019, 1.03349332, 1.03363337];
+        let r = richardson(&h, &e).unwrap();
+        assert_eq!(r.observed_order, None);
+        assert!(r.error_estimate >= (e[2] - e[1]).abs());
+        // a monotone sequence with an order beyond 6 is not accepted either
+        let r = richardson(&[0.4, 0.2, 0.1], &[1.0 + 1e-2, 1.0 + 1e-4, 1.0 + 1e-6]).unwrap();
+        assert_eq!(r.observed_order, None);
+    }
+
+    #[test]
+    fn bad_levels_are_errors() {
+        for (h, e) in [
+            (vec![0.1], vec![1.0]),
+            (vec![0.1, 0.2], vec![1.0, 1.0]),
+            (vec![0.2, 0.1], vec![1.0, f64::NAN]),
+            (vec![0.2, 0.1, 0.05, 0.025], vec![1.0; 4]),
+            (vec![0.2, 0.1], vec![1.0]),
+        ] {
+            let err = richardson(&h, &e).unwrap_err().to_string();
+            assert!(!err.is_empty());
+        }
+        let err = richardson(&[0.1, 0.2], &[1.0, 1.0])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("mesh sizes") && err.contains("decreasing"),
+            "{err}"
+        );
+    }
+}
