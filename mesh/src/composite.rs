@@ -59,6 +59,10 @@ pub struct CompositeSpec {
     pub grading: f64,
     /// Vertex-averaging passes (default 3, at most 20).
     pub smoothing_passes: usize,
+    /// Refinement s of the outline's geometric size bounds (the curvature, crease and rim
+    /// limits and the growth rate of the outline spacing, which do not depend on h0), in
+    /// `[1, 8]` (default 1); [`CompositeSpec::uniformly_refined`] sets it.
+    pub refinement: f64,
 }
 
 impl CompositeSpec {
@@ -71,6 +75,7 @@ impl CompositeSpec {
             outline_edge: None,
             grading: 0.25,
             smoothing_passes: 3,
+            refinement: 1.0,
         }
     }
 
@@ -120,9 +125,11 @@ impl CompositeSpec {
 
     /// The spec refined uniformly by `s ≥ 1`: every edge-length target divided by s
     /// (outline edge h0/s with h0 this spec's [`resolved_outline_edge`](Self::resolved_outline_edge),
-    /// grading γ/s, background target facets × s²). Facet counts grow by about s², and
-    /// h0/s is a true mesh size for a convergence study; refining the background alone
-    /// leaves the graded band along the outline as it is, which sets a floor.
+    /// the outline spacing's geometric bounds and growth by s through
+    /// [`refinement`](Self::refinement), grading γ/s, background target facets × s²). Facet
+    /// counts grow by about s², and h0/s is a true mesh size for a convergence study;
+    /// refining the background alone leaves the graded band along the outline as it is, which
+    /// sets a floor.
     ///
     /// ```
     /// let spec = mesh::CompositeSpec::new(1.4, 0.02, 800);
@@ -146,6 +153,7 @@ impl CompositeSpec {
             target_facets: (self.target_facets as f64 * s * s).round() as usize,
             outline_edge: Some(h0 / s),
             grading: self.grading / s,
+            refinement: self.refinement * s,
             ..self.clone()
         };
         refined.validate()?;
@@ -191,6 +199,12 @@ impl CompositeSpec {
             "grading",
             self.grading,
             "[0.05, 1]",
+        )?;
+        check(
+            (1.0..=8.0).contains(&self.refinement),
+            "refinement",
+            self.refinement,
+            "[1, 8]",
         )?;
         check(
             self.smoothing_passes <= 20,
@@ -359,7 +373,7 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     // Outline samples (θ_k), spaced by the curvature-aware size h(θ) ≤ h0 (see
     // `OutlineSpacing`): the notches of strongly petaled outlines (radius of curvature
     // 0.005 r0 at α = 3.5) and the narrow fluid creases between petals are resolved.
-    let spacing = OutlineSpacing::new(&guess, h0, rho);
+    let spacing = OutlineSpacing::new(&guess, h0, rho, spec.refinement);
     let h_out = |t: f64| spacing.at(t);
     let thetas: Vec<f64> =
         planar::sample_by_size(&|u| guess.speed(u * wedge) * wedge, &|u| h_out(u * wedge))
@@ -820,7 +834,16 @@ const C_CREASE: f64 = 0.5;
 const GROWTH: f64 = 0.25;
 
 impl OutlineSpacing {
-    fn new(outline: &Outline, h0: f64, rho: f64) -> Self {
+    /// The spacing for outline edge `h0` with every geometric bound and the growth rate
+    /// divided by `refinement` (the table of `h0 · refinement`, divided by `refinement`: all
+    /// bounds are sizes and the growth limit is homogeneous, so this scales the whole spacing).
+    fn new(outline: &Outline, h0: f64, rho: f64, refinement: f64) -> Self {
+        let mut spacing = Self::unrefined(outline, h0 * refinement, rho);
+        spacing.h.iter_mut().for_each(|h| *h /= refinement);
+        spacing
+    }
+
+    fn unrefined(outline: &Outline, h0: f64, rho: f64) -> Self {
         let n = 4000;
         let wedge = PI / 6.0;
         let theta: Vec<f64> = (0..=n).map(|i| wedge * i as f64 / n as f64).collect();

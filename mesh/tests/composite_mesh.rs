@@ -292,6 +292,17 @@ fn uniform_refinement_scales_the_whole_size_field() {
         );
         check_composite(&fine, 0.02);
     }
+    // Strongly petaled outlines too: their notch spacing is set by the curvature, not h0, and is
+    // refined with the rest.
+    let petals = mesh::CompositeSpec::new(3.5, 0.02, 800);
+    let c = mesh::composite_vesicle(&petals).unwrap();
+    let f = mesh::composite_vesicle(&petals.uniformly_refined(2.0).unwrap()).unwrap();
+    let ratio = f.surface.n_facets() as f64 / c.surface.n_facets() as f64;
+    assert!(
+        (2.8..5.0).contains(&ratio),
+        "α = 3.5: facets grow by {ratio}"
+    );
+    check_composite(&f, 0.02);
     // Refining the background alone leaves the band: far fewer new facets.
     let background = mesh::CompositeSpec::new(1.4, 0.02, 3200);
     let b = mesh::composite_vesicle(&background).unwrap();

@@ -47,18 +47,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|&n| (mesh::CompositeSpec::new(alpha, phi, n as usize), None))
             .collect()
     };
-    let mut h = [0.0; 3];
-    let mut e = [0.0; 3];
-    for (k, (spec, size)) in specs.into_iter().enumerate() {
+    let (mut h, mut e) = (Vec::new(), Vec::new());
+    for (spec, size) in specs {
         let p = Protocol::new(spec, t, 0.4, v);
-        let r = relax_composite(&p, &mut |_| {})?;
+        // A failed level is reported (its error's message, not the state it keeps) and left out.
+        let r = match relax_composite(&p, &mut |_| {}) {
+            Ok(r) => r,
+            Err(err) => {
+                println!("level at h {size:?} failed: {err}");
+                continue;
+            }
+        };
         let n = r.mesh.surface.n_facets() as f64;
-        h[k] = size.unwrap_or((4.0 * std::f64::consts::PI / n).sqrt());
-        e[k] = r.report.energy_over_8pi_b;
+        h.push(size.unwrap_or((4.0 * std::f64::consts::PI / n).sqrt()));
+        e.push(r.report.energy_over_8pi_b);
         println!(
             "facets {n} h {:.4} E/8πB {:.8} step {:.1e} full-space lowest {:?} polish {} {:.1}s",
-            h[k],
-            e[k],
+            h[h.len() - 1],
+            e[e.len() - 1],
             r.outcome.state.step,
             r.full_space_lowest_eigenvalue,
             r.polish.as_ref().map_or("-".to_string(), |p| format!(
@@ -68,20 +74,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.seconds
         );
     }
+    if e.len() < 2 {
+        return Err("fewer than two levels converged: no extrapolation".into());
+    }
     let r = minimize::richardson(&h, &e)?;
     match r.observed_order {
         Some(p) => println!(
             "observed order {p:.2}; E∞/8πB = {:.8}; error of the finest level {:.2e}",
             r.extrapolated, r.error_estimate
         ),
-        None => println!(
-            "not asymptotic (differences {:.2e}, {:.2e}: of opposite sign, or an order outside [0.25, 6]); \
-             with order 2, E∞/8πB = {:.8}, error estimate {:.2e} (at least |E₂ − E₃|)",
-            e[0] - e[1],
-            e[1] - e[2],
-            r.extrapolated,
-            r.error_estimate
-        ),
+        None => {
+            let differences: Vec<String> = e
+                .windows(2)
+                .map(|w| format!("{:.2e}", w[0] - w[1]))
+                .collect();
+            println!(
+                "no observed order (differences {}: two levels, opposite signs, or an order outside \
+                 [0.25, 6]); with order 2, E∞/8πB = {:.8}, error estimate {:.2e} (at least the last difference)",
+                differences.join(", "),
+                r.extrapolated,
+                r.error_estimate
+            )
+        }
     }
     Ok(())
 }
