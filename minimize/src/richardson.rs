@@ -142,22 +142,20 @@ mod tests {
 
     #[test]
     fn bad_levels_are_errors() {
-        for (h, e) in [
-            (vec![0.1], vec![1.0]),
-            (vec![0.1, 0.2], vec![1.0, 1.0]),
-            (vec![0.2, 0.1], vec![1.0, f64::NAN]),
-            (vec![0.2, 0.1, 0.05, 0.025], vec![1.0; 4]),
-            (vec![0.2, 0.1], vec![1.0]),
+        for (h, e, field) in [
+            (vec![0.1], vec![1.0], "mesh levels"),
+            (vec![0.2, 0.1, 0.05, 0.025], vec![1.0; 4], "mesh levels"),
+            (vec![0.2, 0.1], vec![1.0], "mesh levels"),
+            (vec![0.1, 0.2], vec![1.0, 1.0], "mesh sizes"),
+            (vec![0.2, -0.1], vec![1.0, 1.0], "mesh sizes"),
+            (vec![0.2, 0.1], vec![1.0, f64::NAN], "energies"),
         ] {
             let err = richardson(&h, &e).unwrap_err().to_string();
-            assert!(!err.is_empty());
+            assert!(err.contains(field), "{h:?}, {e:?}: {err}");
         }
         let err = richardson(&[0.1, 0.2], &[1.0, 1.0])
             .unwrap_err()
             .to_string();
-        assert!(
-            err.contains("mesh sizes") && err.contains("decreasing"),
-            "{err}"
-        );
+        assert!(err.contains("decreasing"), "{err}");
     }
 }
