@@ -223,7 +223,9 @@ impl VesicleInputs<'_> {
                         );
                     }
                 })
-                .map_err(compute)?;
+                .map_err(|e| {
+                    XtaskError::Compute(format!("vesicle minimisation{label}: {e}"))
+                })?;
                 Ok::<_, XtaskError>((r, t0.elapsed().as_secs_f64()))
             };
             let level = |r: &minimize::Relaxation, s: f64, seconds: f64| MeshLevel {
@@ -242,7 +244,7 @@ impl VesicleInputs<'_> {
                 let fine = spec
                     .uniformly_refined(s)
                     .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
-                let (rf, seconds) = relax(fine, &format!(" s = {s}"))?;
+                let (rf, seconds) = relax(fine, &format!(" (refined mesh s = {s})"))?;
                 levels.push(level(&rf, s, seconds));
             }
             let x = r.outcome.state.x.clone();
