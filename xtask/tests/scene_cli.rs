@@ -21,6 +21,21 @@ fn run_text(name: &str, text: &str) -> std::process::Output {
     xtask().arg(&path).arg("--json").output().unwrap()
 }
 
+/// Runs the example scene `name` with `--json`, asserts success and parses the output.
+fn scene_json(name: &str) -> serde_json::Value {
+    let out = xtask()
+        .arg(scenes_dir().join(name))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn assert_bad(out: &std::process::Output, needles: &[&str]) {
     assert_eq!(
         out.status.code(),
@@ -38,17 +53,7 @@ fn assert_bad(out: &std::process::Output, needles: &[&str]) {
 /// The README's example: `cargo xtask scene scenes/si-example-50wt.toml --json` gives the SI section 2 numbers.
 #[test]
 fn readme_scene_example_reproduces_si_example() {
-    let out = xtask()
-        .arg(scenes_dir().join("si-example-50wt.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = scene_json("si-example-50wt.toml");
     let points = v["phase"]["points"].as_array().unwrap();
     let p34 = points.iter().find(|p| p["temperature_c"] == 34.0).unwrap();
     assert!((p34["fluid_mole_fraction"].as_f64().unwrap() - 0.432).abs() < 0.005);
@@ -184,17 +189,7 @@ fn unknown_liquidus_model_is_rejected() {
 /// The tension stage: JSON keys of the issue, k'' of eq 6 for 30 µm, and the history rows.
 #[test]
 fn tension_scene_reports_the_required_keys() {
-    let out = xtask()
-        .arg(scenes_dir().join("figure5-30um-30wt.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = scene_json("figure5-30um-30wt.toml");
     let t = &v["tension"];
     for key in [
         "k_double_prime_per_s",
@@ -316,17 +311,7 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
 /// Richardson estimate of issue 6's "Mesh convergence" (order 2 with two levels) in the JSON.
 #[test]
 fn refinements_give_a_richardson_error_bar() {
-    let out = xtask()
-        .arg(scenes_dir().join("composite-vesicle-convergence.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = scene_json("composite-vesicle-convergence.toml");
     let c = &v["vesicle"]["mesh_convergence"];
     let levels = c["levels"].as_array().unwrap();
     assert_eq!(levels.len(), 2, "{c}");
@@ -349,12 +334,7 @@ fn refinements_give_a_richardson_error_bar() {
     assert!((e_inf - (e2 + (e2 - e1) / 1.25)).abs() < 1e-12, "{e_inf}");
     assert!(c["energy_error_estimate"].as_f64().unwrap() >= (e2 - e1).abs());
     // Without refinements the key is absent.
-    let out = xtask()
-        .arg(scenes_dir().join("fluid-vesicle-prolate.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = scene_json("fluid-vesicle-prolate.toml");
     assert!(v["vesicle"].get("mesh_convergence").is_none());
 }
 
