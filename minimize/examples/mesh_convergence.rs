@@ -7,10 +7,10 @@
 //! floor: the levels then differ by only 1.2-1.4× in facets).
 //!
 //! `cargo run --release -p minimize --example mesh_convergence -- alpha phi_s v t_over_r --uniform target [s2 s3]`
-//! refines uniformly: level k scales the whole size field by 1/s_k (background target × s_k²,
-//! outline edge h0/s_k and grading γ/s_k, with h0 the default outline edge of `target`:
-//! [`mesh::CompositeSpec::uniformly_refined`];
-//! default s = 1, √2, 2), so that h = h0/s is a true mesh size and facets grow by s_k².
+//! refines uniformly (default s = 1, √2, 2): level k scales the whole size field by 1/s_k
+//! ([`mesh::CompositeSpec::uniformly_refined`]: background target × s_k², outline edge h0/s_k
+//! with h0 the default outline edge of `target`, the outline spacing's geometric bounds and
+//! the grading γ by 1/s_k), so that h = h0/s is a true mesh size and facets grow by about s_k².
 
 use minimize::{relax_composite, Protocol};
 

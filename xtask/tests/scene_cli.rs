@@ -23,9 +23,15 @@ fn run_text(name: &str, text: &str) -> std::process::Output {
 
 /// Runs the example scene `name` with `--json`, asserts success and parses the output.
 fn scene_json(name: &str) -> serde_json::Value {
+    scene_json_with(name, &[])
+}
+
+/// As [`scene_json`], with `extra` arguments after `--json`.
+fn scene_json_with(name: &str, extra: &[&std::ffi::OsStr]) -> serde_json::Value {
     let out = xtask()
         .arg(scenes_dir().join(name))
         .arg("--json")
+        .args(extra)
         .output()
         .unwrap();
     assert!(
@@ -267,19 +273,10 @@ fn bad_tension_inputs_are_rejected() {
 #[test]
 fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
     let mesh_out = std::env::temp_dir().join(format!("xtask-prolate-{}.vtk", std::process::id()));
-    let out = xtask()
-        .arg(scenes_dir().join("fluid-vesicle-prolate.toml"))
-        .arg("--json")
-        .arg("--mesh-out")
-        .arg(&mesh_out)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = scene_json_with(
+        "fluid-vesicle-prolate.toml",
+        &["--mesh-out".as_ref(), mesh_out.as_os_str()],
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ves = &v["vesicle"];
     for key in [
         "energy_over_8pi_b",
