@@ -31,6 +31,15 @@ pub trait Functional: Send + Sync {
     fn stencils(&self, out: &mut Stencils);
     /// Add the element Hessians at `x` into `sink`, numbered as in [`stencils`](Self::stencils).
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()>;
+    /// Like [`add_hessian`](Self::add_hessian), with the negative curvature of the functional's
+    /// own nonconvex element parts removed (a projected-Newton Hessian, positive semidefinite
+    /// where the functional provides one). The default is the exact Hessian; [`BendingEnergy`]
+    /// projects its vertex-energy and facet-adjoint Hessians onto the positive semidefinite cone.
+    ///
+    /// [`BendingEnergy`]: crate::BendingEnergy
+    fn add_convexified_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        self.add_hessian(x, sink)
+    }
 
     /// Value and gradient into a zeroed `grad` (convenience).
     fn value_gradient(&self, x: &[f64], grad: &mut [f64]) -> Result<f64> {

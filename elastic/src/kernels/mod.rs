@@ -7,6 +7,7 @@
 
 pub mod edge;
 pub mod facet;
+pub mod psd;
 pub mod star;
 pub mod strain;
 

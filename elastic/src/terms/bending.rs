@@ -19,7 +19,7 @@ use crate::functional::{check_facets, check_len, finite, finite_block, Functiona
 use crate::kernels::star::{
     facet_adjoint_gradient, vertex_energy_gradient, vertex_energy_hessian, StarKind,
 };
-use crate::kernels::{facet, facet_hessians};
+use crate::kernels::{facet, facet_hessians, psd};
 use crate::pattern::{HessianSink, Stencils};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -383,6 +383,51 @@ impl Functional for BendingEnergy {
         }
     }
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        self.add_star_hessians(x, sink, false)
+    }
+    /// The Hessian with `∇²e` of every vertex energy (7 × 7, in the star sums F, N, A) and the
+    /// adjoint Hessian of every facet (9 × 9) projected onto the positive semidefinite cone
+    /// ([`psd`](crate::kernels::psd)): `Σ_v J_vᵀ P(∇²e_v) J_v + Σ_f P(B ∇²φ_f)`, positive
+    /// semidefinite. Its negative curvature, which the exact Hessian has at the finest vertices
+    /// of a graded mesh far from equilibrium (the inertia-control shift of `minimize` then grows
+    /// like 1/h⁴), is gone.
+    ///
+    /// ```
+    /// use elastic::{BendingEnergy, Functional, HessianPattern, StarKind};
+    /// let s = mesh::icosphere(1).unwrap();
+    /// let mut x = elastic::flatten(s.positions());
+    /// for (i, v) in x.iter_mut().enumerate() {
+    ///     *v *= 1.0 + 0.2 * ((i as f64) * 0.7).sin(); // a bumpy sphere
+    /// }
+    /// let b = BendingEnergy::new(StarKind::StarPerp, 1.0, s.n_vertices(), s.triangles()).unwrap();
+    /// let pattern = HessianPattern::new(s.n_vertices(), &[&b]).unwrap();
+    /// let lowest = |convexified: bool| {
+    ///     let mut h = pattern.zeros();
+    ///     let mut sink = pattern.sink(0, 1.0, &mut h).unwrap();
+    ///     if convexified {
+    ///         b.add_convexified_hessian(&x, &mut sink).unwrap();
+    ///     } else {
+    ///         b.add_hessian(&x, &mut sink).unwrap();
+    ///     }
+    ///     let n = pattern.dim();
+    ///     let dense = nalgebra::DMatrix::from_row_slice(n, n, &pattern.to_dense(&h));
+    ///     dense.symmetric_eigenvalues().min()
+    /// };
+    /// assert!(lowest(false) < -1e-3); // the exact Hessian is indefinite here ...
+    /// assert!(lowest(true) > -1e-9); // ... the convexified one is not
+    /// ```
+    fn add_convexified_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        self.add_star_hessians(x, sink, true)
+    }
+}
+
+impl BendingEnergy {
+    fn add_star_hessians(
+        &self,
+        x: &[f64],
+        sink: &mut HessianSink<'_>,
+        convexified: bool,
+    ) -> Result<()> {
         check_len("positions", x, self.n_vertices)?;
         let mut guard = self.lock();
         let s = &mut *guard;
@@ -404,7 +449,7 @@ impl Functional for BendingEnergy {
                     .for_each(|(k, local)| {
                         let mut jac = [0.0; 21 * MAX_PARALLEL_STAR];
                         let mut tmp = [0.0; 21 * MAX_PARALLEL_STAR];
-                        self.star_hessian(x, vs, start + k, &mut jac, &mut tmp, local);
+                        self.star_hessian(x, vs, start + k, convexified, &mut jac, &mut tmp, local);
                     });
                 for (k, local) in buf.chunks(stride).enumerate() {
                     if !want[k] {
@@ -422,7 +467,7 @@ impl Functional for BendingEnergy {
                     continue;
                 }
                 let d = 3 * (self.star_ptr[v + 1] - self.star_ptr[v]);
-                self.star_hessian(x, vs, v, &mut s.jac, &mut s.tmp, &mut s.local);
+                self.star_hessian(x, vs, v, convexified, &mut s.jac, &mut s.tmp, &mut s.local);
                 finite_block(self.name(), &s.local[..d * d])?;
                 sink.add(v, &s.local[..d * d]);
             }
@@ -438,7 +483,10 @@ impl Functional for BendingEnergy {
                     .enumerate()
                     .filter(|(k, _)| want[*k])
                     .for_each(|(k, out)| {
-                        out.copy_from_slice(self.adjoint_hessian(x, vs, start + k).as_slice());
+                        out.copy_from_slice(
+                            self.adjoint_hessian(x, vs, start + k, convexified)
+                                .as_slice(),
+                        );
                     });
                 for (k, h) in buf.chunks(81).enumerate() {
                     if !want[k] {
@@ -453,23 +501,23 @@ impl Functional for BendingEnergy {
                 if !sink.wants(nv + fi) {
                     continue;
                 }
-                let h = self.adjoint_hessian(x, vs, fi);
+                let h = self.adjoint_hessian(x, vs, fi, convexified);
                 finite_block(self.name(), h.as_slice())?;
                 sink.add(nv + fi, h.as_slice());
             }
         }
         Ok(())
     }
-}
 
-impl BendingEnergy {
     /// `B J_vᵀ ∇²e J_v` of the star of `v` into `local` (column-major, upper triangle), with
     /// scratch `jac`, `tmp` of at least `7 · 3m` entries.
+    #[allow(clippy::too_many_arguments)]
     fn star_hessian(
         &self,
         x: &[f64],
         vs: &[VertexState],
         v: usize,
+        convexified: bool,
         jac: &mut [f64],
         tmp: &mut [f64],
         local: &mut [f64],
@@ -490,7 +538,10 @@ impl BendingEnergy {
                 }
             }
         }
-        let g = vertex_energy_hessian(self.kind, &vs[v].f, &vs[v].n, vs[v].a);
+        let mut g = vertex_energy_hessian(self.kind, &vs[v].f, &vs[v].n, vs[v].a);
+        if convexified {
+            g = psd::psd_projection_7(&g);
+        }
         // tmp = G J (7 × d)
         let tmp = &mut tmp[..7 * d];
         for r in 0..7 {
@@ -515,16 +566,27 @@ impl BendingEnergy {
         }
     }
 
-    /// `B ∇²φ_f` of facet `fi`.
-    fn adjoint_hessian(&self, x: &[f64], vs: &[VertexState], fi: usize) -> facet_hessians::M9 {
+    /// `B ∇²φ_f` of facet `fi` (projected onto the positive semidefinite cone if `convexified`).
+    fn adjoint_hessian(
+        &self,
+        x: &[f64],
+        vs: &[VertexState],
+        fi: usize,
+        convexified: bool,
+    ) -> facet_hessians::M9 {
         let f = self.facets[fi];
         let [i, j, k] = f.map(|v| &vs[v as usize]);
         let lambda = [i.lambda, j.lambda, k.lambda];
-        facet_hessians::star_adjoint(
+        let h = facet_hessians::star_adjoint(
             &facet::gather(x, f),
             &lambda,
             &(i.mu + j.mu + k.mu),
             i.alpha + j.alpha + k.alpha,
-        ) * self.modulus
+        ) * self.modulus;
+        if convexified {
+            psd::psd_projection_9(&h)
+        } else {
+            h
+        }
     }
 }

@@ -98,11 +98,24 @@ impl Functional for Total {
         }
     }
     fn add_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        self.add_parts(x, sink, false)
+    }
+    fn add_convexified_hessian(&self, x: &[f64], sink: &mut HessianSink<'_>) -> Result<()> {
+        self.add_parts(x, sink, true)
+    }
+}
+
+impl Total {
+    fn add_parts(&self, x: &[f64], sink: &mut HessianSink<'_>, convexified: bool) -> Result<()> {
         let base = sink.offset();
         let mut offset = base;
         for (t, n) in self.terms.iter().zip(&self.element_counts) {
             sink.set_offset(offset);
-            t.add_hessian(x, sink)?;
+            if convexified {
+                t.add_convexified_hessian(x, sink)?;
+            } else {
+                t.add_hessian(x, sink)?;
+            }
             offset += n;
         }
         sink.set_offset(base);
