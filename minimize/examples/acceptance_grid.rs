@@ -89,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     },
                 };
                 println!(
-                    "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.2e} / {:.2e} | {polish} | {:.4} | {} | {:.1} | {:.1} | {:.0} |",
+                    "| {alpha} | {phi} | {v} | {} | {:.6} | {:.1e} | {:.1e} | {:.2e} / {:.2e} | {polish} | {:.4} | {}{} | {:.1} | {:.1} | {:.0} |",
                     r.mesh.surface.n_facets(),
                     r.report.energy_over_8pi_b,
                     r.outcome.state.step,
@@ -98,6 +98,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     r.full_space_lowest_eigenvalue.unwrap_or(f64::NAN),
                     r.report.solid_gaussian_curvature,
                     r.iterations,
+                    // the first attempt (convexified volume stage) failed: its seconds are in the row
+                    if r.exact_fallback.is_some() { " (exact fallback)" } else { "" },
                     r.seconds,
                     cpu0.zip(cpu_seconds()).map_or(f64::NAN, |(a, b)| b - a),
                     peak_mib().unwrap_or(f64::NAN)

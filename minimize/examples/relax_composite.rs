@@ -56,6 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok("solid-gauge") => protocol.step_mode = minimize::StepMode::NormalFluidSolidGauge,
         _ => {}
     }
+    // VOLUME_HESSIAN=exact: the exact Hessian in the volume stages (default: convexified until
+    // a factorisation needs no shift).
+    if std::env::var("VOLUME_HESSIAN").as_deref() == Ok("exact") {
+        protocol.volume_hessian = minimize::HessianChoice::Exact;
+    }
     // MAX_STEP: largest step (infinity norm) of the intermediate stages.
     if let Some(m) = std::env::var("MAX_STEP").ok().and_then(|s| s.parse().ok()) {
         protocol.stage_settings.max_step = m;
@@ -131,6 +136,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         r.full_space_lowest_eigenvalue,
         r.report
     );
+    if let Some(why) = &r.exact_fallback {
+        println!("ran again with the exact volume-stage Hessian after: {why}");
+    }
     if verbose {
         quality(&r.mesh.surface, &r.outcome.state.x);
     }

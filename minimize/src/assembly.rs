@@ -277,11 +277,15 @@ impl Assembly {
     }
 
     /// Hessian of the Lagrangian ∇²E + Σ\_k ν\_k ∇²c\_k into `values` (pattern order).
+    /// Reduced Hessian of the Lagrangian, Σ w ∇²E_t + Σ ν_k ∇²c_k, into `values`; with
+    /// `convexified`, the energy terms contribute their convexified Hessians
+    /// ([`crate::SmoothFunction::convexified_hessian_values`]) and the constraints their exact ones.
     pub(crate) fn lagrangian_hessian(
         &mut self,
         problem: &Problem,
         x: &[f64],
         nu: &[f64],
+        convexified: bool,
         values: &mut [f64],
     ) {
         let mut frames = self.frames.take();
@@ -293,24 +297,26 @@ impl Assembly {
         let weighted = problem
             .terms()
             .iter()
-            .map(|t| (t.weight, &t.function))
+            .map(|t| (t.weight, &t.function, convexified))
             .zip(self.term_maps.iter().zip(&self.term_weights))
             .chain(
                 problem
                     .constraints()
                     .iter()
                     .zip(nu)
-                    .map(|(c, &n)| (n, &c.function))
+                    .map(|(c, &n)| (n, &c.function, false))
                     .zip(self.constraint_maps.iter().zip(&self.constraint_weights)),
             );
-        for ((w, f), (map, orbit)) in weighted {
+        for ((w, f, convex), (map, orbit)) in weighted {
             if w == 0.0 || map.is_empty() {
                 continue;
             }
             let h = &mut self.scratch_hessian[..map.len()];
-            match orbit {
-                Some(weights) => f.weighted_hessian_values(x, weights, h),
-                None => f.hessian_values(x, h),
+            match (orbit, convex) {
+                (Some(weights), false) => f.weighted_hessian_values(x, weights, h),
+                (Some(weights), true) => f.weighted_convexified_hessian_values(x, weights, h),
+                (None, false) => f.hessian_values(x, h),
+                (None, true) => f.convexified_hessian_values(x, h),
             }
             for (&slot, &v) in map.iter().zip(h.iter()) {
                 if slot != DROPPED {
@@ -638,10 +644,10 @@ mod tests {
             // A refill after another one (other multipliers) leaves nothing stale behind.
             let other: Vec<f64> = nu.iter().map(|v| -3.0 * v + 1.0).collect();
             weighted.update_frames(problem, &x);
-            weighted.lagrangian_hessian(problem, &x, &other, &mut hw);
+            weighted.lagrangian_hessian(problem, &x, &other, false, &mut hw);
             for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
                 a.update_frames(problem, &x);
-                a.lagrangian_hessian(problem, &x, &nu, h);
+                a.lagrangian_hessian(problem, &x, &nu, false, h);
             }
             let scale = hf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let worst = hw

@@ -41,7 +41,7 @@ impl Minimizer {
         self.cons = cons;
         let mut hv = std::mem::take(&mut self.h_values);
         self.assembly
-            .lagrangian_hessian(problem, x, multipliers, &mut hv);
+            .lagrangian_hessian(problem, x, multipliers, false, &mut hv);
         self.h_values = hv;
         self.factor_with_shift(0.0)
             .map_err(|(shift, reason)| MinimizeError::Factorization {
@@ -59,6 +59,7 @@ impl Minimizer {
                 }),
             })?;
         self.factor_x = x.to_vec();
+        self.factor_convexified = false;
         self.bordered.prepare(&mut self.factor, &self.cons);
         let dim = problem.dim();
         Ok(self
@@ -74,11 +75,13 @@ impl Minimizer {
         &mut self,
         problem: &Problem,
         x: &[f64],
+        multipliers: &[f64],
         k: usize,
     ) -> Result<Vec<(f64, Vec<f64>)>, MinimizeError> {
-        if self.factor_x.is_empty() {
-            let nu = vec![0.0; problem.constraints().len()];
-            self.lowest_eigenpairs(problem, x, &nu, k)?;
+        // No factor, or one of the convexified Hessian (whose spectrum is not the exact one's):
+        // factor the exact Hessian of the Lagrangian at x.
+        if self.factor_x.is_empty() || self.factor_convexified {
+            self.lowest_eigenpairs(problem, x, multipliers, k)?;
         }
         Ok(self.lanczos(k))
     }

@@ -52,6 +52,18 @@ pub trait SmoothFunction: Send + Sync {
         let _ = weights;
         self.hessian_values(x, h);
     }
+    /// A positive semidefinite approximation of the Hessian where the exact one has negative
+    /// curvature from the function's own nonconvexity (a projected-Newton Hessian), one value per
+    /// pattern entry. Used by [`crate::HessianChoice::ConvexifiedUntilUnshifted`]; the default is
+    /// the exact Hessian.
+    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        self.hessian_values(x, h);
+    }
+    /// [`Self::convexified_hessian_values`] with element weights, as
+    /// [`Self::weighted_hessian_values`]; the default is the exact weighted Hessian.
+    fn weighted_convexified_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
+        self.weighted_hessian_values(x, weights, h);
+    }
     /// `Err(reason)` if `x` is not an admissible configuration (for a mesh: an
     /// inverted or degenerate facet). The line search backs off from such points.
     fn check(&self, _x: &[f64]) -> Result<(), String> {

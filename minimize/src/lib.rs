@@ -76,8 +76,8 @@ pub use protocol::{
 };
 pub use richardson::{richardson, Richardson};
 pub use solver::{
-    Counts, FrameUpdates, IterationRecord, Minimizer, Outcome, RestorationMetric, Settings, State,
-    StepKind,
+    Counts, FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, RestorationMetric,
+    Settings, State, StepKind,
 };
 pub use vesicle::{
     ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,

@@ -33,7 +33,7 @@ use std::time::Instant;
 use mesh::{CompositeMesh, CompositeSpec};
 
 use crate::error::MinimizeError;
-use crate::solver::{FrameUpdates, IterationRecord, Minimizer, Outcome, Settings};
+use crate::solver::{FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, Settings};
 use crate::vesicle::{StepMode, VesicleProblem, VesicleReport};
 
 /// Which continuation a stage belongs to.
@@ -124,6 +124,16 @@ pub struct Protocol {
     /// the symmetric state, to a full-space minimum; the final run's budget of 200 stopped it
     /// half way and kept the symmetric saddle.
     pub polish_iterations: usize,
+    /// The Hessian of the volume stages (the shape relaxing at the lowest stiffness, from the
+    /// start far from equilibrium); default [`HessianChoice::ConvexifiedUntilUnshifted`]. The
+    /// stiffness stages and the final run use their settings' choice (exact by default). If the
+    /// protocol fails with the convexified choice (it then gives up at the first stiffness stage
+    /// that does not converge), [`relax_composite`] runs it again with the exact one
+    /// ([`Relaxation::exact_fallback`]). Measured on issue 6's grid (16 points,
+    /// t/R = 10⁻⁴, README): the same minima to 1.4·10⁻⁵ or better; α = 3.5, φs = 0.02,
+    /// v̄ = 0.985 in 325 iterations instead of 840, α = 2.1, φs = 0.02, v̄ = 0.985 in 239 instead
+    /// of 319; one point (α = 3.5, φs = 0.02, v̄ = 0.995) needs the fallback.
+    pub volume_hessian: HessianChoice,
 }
 
 impl Protocol {
@@ -158,6 +168,7 @@ impl Protocol {
             start: Start::TwoCaps,
             step_mode: StepMode::NormalFluidMirrored,
             polish_iterations: 1000,
+            volume_hessian: HessianChoice::ConvexifiedUntilUnshifted,
         }
     }
 
@@ -281,8 +292,14 @@ pub struct Relaxation {
     pub stages: Vec<StageRecord>,
     /// Iterations over all stages and the full-space polish.
     pub iterations: usize,
-    /// Wall time over all stages and the polish (mesh included).
+    /// Wall time over all stages and the polish (mesh included), and the failed first attempt if
+    /// [`Self::exact_fallback`] is set.
     pub seconds: f64,
+    /// Why the protocol was run a second time with the exact Hessian in the volume stages: the
+    /// error of the first attempt, with [`Protocol::volume_hessian`] convexified (its stages went
+    /// to the observer; [`Self::stages`] and [`Self::iterations`] are the second attempt's).
+    /// `None` if the first attempt succeeded.
+    pub exact_fallback: Option<String>,
     /// The run's workspace (factorisation, scatter maps) while it is kept; dropped
     /// before the full-space check so the two factorisations never coexist (peak
     /// memory), and rebuilt by [`Relaxation::stiffen`] if needed (every run starts
@@ -321,6 +338,10 @@ struct Continuation<'a> {
     stages: Vec<StageRecord>,
     iterations: usize,
     converged_once: bool,
+    /// Give up at the first stiffness stage that does not converge instead of halving the
+    /// increment (the first attempt of [`relax_composite`] with a convexified volume stage,
+    /// which then runs again with the exact one).
+    fail_fast: bool,
 }
 
 impl Continuation<'_> {
@@ -348,6 +369,13 @@ impl Continuation<'_> {
         let mut x0 = self.x.clone();
         let mut its = 0;
         let mut round = 0;
+        let settings = self.solver.settings().clone();
+        if matches!(stage, Stage::ReducedVolume(_)) {
+            self.solver.set_settings(Settings {
+                hessian: self.protocol.volume_hessian,
+                ..settings.clone()
+            })?;
+        }
         let result = loop {
             // Stiffness stages start from the converged mesh as it is (averaging
             // would change the discretisation and cost a full re-convergence); only
@@ -379,6 +407,7 @@ impl Continuation<'_> {
                 }
             }
         };
+        self.solver.set_settings(settings)?;
         let energy = match &result {
             Ok(out) => out.state.energy,
             Err(e) => e.last_state().map_or(f64::NAN, |s| s.energy),
@@ -471,7 +500,7 @@ impl Continuation<'_> {
                 }
                 Err(e) => {
                     log_step *= 0.5;
-                    if log_step < full / 64.0 {
+                    if self.fail_fast || log_step < full / 64.0 {
                         return Err(MinimizeError::ContinuationFailed {
                             stage: "Young modulus",
                             reached: y,
@@ -543,7 +572,30 @@ pub fn relax_composite(
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
-    let mut best = relax_on(protocol, mesh, observer)?;
+    let mut best = match relax_on(protocol, mesh.clone(), observer) {
+        // The convexified volume stage ends in a slightly different state than the exact one
+        // (a nearby minimum of the stage); where the stiffness ramp cannot advance from it
+        // (measured: one point of issue 6's grid, α = 3.5, φs = 0.02, v̄ = 0.995, whose ramp then
+        // sticks at Y ≈ 4.5·10⁷), the first attempt gives up at its first stiffness stage that
+        // does not converge and the protocol runs again with the exact volume stage, which halves
+        // its stiffness increments on failure as before.
+        Err(e)
+            if protocol.volume_hessian != HessianChoice::Exact
+                && !matches!(
+                    e,
+                    MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
+                ) =>
+        {
+            let exact = Protocol {
+                volume_hessian: HessianChoice::Exact,
+                ..protocol.clone()
+            };
+            let mut second = relax_on(&exact, mesh, observer)?;
+            second.exact_fallback = Some(e.to_string());
+            second
+        }
+        result => result?,
+    };
     // A mirror-reduced minimum is a critical point of the full problem. When the
     // full-space check finds a negative direction (the minimum breaks the mirror
     // symmetry), the state is polished in the full space with saddle escapes and
@@ -697,6 +749,7 @@ fn relax_on(
         stages: Vec::new(),
         iterations: 0,
         converged_once: false,
+        fail_fast: protocol.volume_hessian != HessianChoice::Exact,
     };
     c.ramp_volume(v0, observer)?;
     c.ramp_young(y0, young, observer)?;
@@ -717,6 +770,7 @@ fn relax_on(
         stages,
         iterations,
         seconds: start.elapsed().as_secs_f64(),
+        exact_fallback: None,
         solver: None,
     })
 }
@@ -877,6 +931,7 @@ impl Relaxation {
             stages: Vec::new(),
             iterations: 0,
             converged_once: true,
+            fail_fast: false,
         };
         c.solver.set_settings(protocol.stage_settings.clone())?;
         let result = c

@@ -59,6 +59,30 @@ pub struct Settings {
     pub restoration_metric: RestorationMetric,
     /// When step frames ([`crate::StepFrames`]) are recomputed.
     pub frame_updates: FrameUpdates,
+    /// Which Hessian of the energy the Newton steps factor.
+    pub hessian: HessianChoice,
+}
+
+/// Which Hessian of the energy the Newton iterations use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HessianChoice {
+    /// The exact Hessian of the Lagrangian (the default): quadratic convergence near a minimum.
+    Exact,
+    /// The convexified Hessian of the energy terms
+    /// ([`crate::SmoothFunction::convexified_hessian_values`]; the constraints' Hessians stay
+    /// exact) until the first iteration whose factorisation needs no inertia-control shift, then
+    /// the exact one for the rest of the run.
+    ///
+    /// Far from equilibrium the exact bending Hessian of a graded mesh has negative curvature at
+    /// its finest vertices, the shift that makes H + δM positive definite grows like 1/h⁴, and
+    /// the shifted steps degrade to short gradient steps. The convexified Hessian needs shifts
+    /// of a few 10³ instead; once no shift is needed the region is convex enough for the exact
+    /// Hessian, which then converges quadratically (the convexified one only linearly).
+    /// Measured on the first stage of the composite-vesicle protocol (the shape relaxing from
+    /// the two-cap start at Y = 10⁴) at α = 3.5, φs = 0.02, v̄ = 0.985 (15036 facets): 237
+    /// iterations instead of 752; the whole point 325 iterations and 24 CPU s instead of 840
+    /// and 75 s.
+    ConvexifiedUntilUnshifted,
 }
 
 /// When the step frames of a problem are recomputed.
@@ -111,6 +135,7 @@ impl Default for Settings {
             lanczos_steps: 60,
             restoration_metric: RestorationMetric::Euclidean,
             frame_updates: FrameUpdates::PerRun,
+            hessian: HessianChoice::Exact,
         }
     }
 }
@@ -210,6 +235,8 @@ pub struct IterationRecord {
     pub negative_curvature: bool,
     /// The kind of step.
     pub kind: StepKind,
+    /// Whether the step used the convexified Hessian ([`HessianChoice`]).
+    pub convexified: bool,
     /// Seconds since the start of the run.
     pub seconds: f64,
 }
@@ -299,6 +326,8 @@ pub struct Minimizer {
     pub(crate) counts: Counts,
     last_shift: f64,
     pub(crate) factor_x: Vec<f64>,
+    /// Whether the current factor is of the convexified Hessian.
+    pub(crate) factor_convexified: bool,
 }
 
 impl std::fmt::Debug for Minimizer {
@@ -355,6 +384,7 @@ impl Minimizer {
             counts: Counts::default(),
             last_shift: 0.0,
             factor_x: Vec::new(),
+            factor_convexified: false,
         })
     }
 
@@ -671,7 +701,8 @@ impl Minimizer {
             if !self.settings.saddle_check {
                 return Ok(self.outcome(state, None, escapes, start, history));
             }
-            let pairs = self.lowest_eigenpairs_at_factor(problem, &state.x, 1)?;
+            let pairs =
+                self.lowest_eigenpairs_at_factor(problem, &state.x, &state.multipliers, 1)?;
             let (lowest, vector) = pairs
                 .into_iter()
                 .next()
@@ -721,6 +752,7 @@ impl Minimizer {
                 cg_iterations: 0,
                 negative_curvature: true,
                 kind: StepKind::SaddleEscape,
+                convexified: false,
                 seconds: start.elapsed().as_secs_f64(),
             };
             observer(&rec);
@@ -767,6 +799,7 @@ impl Minimizer {
         }
         let mut gradient_alpha: f64 = 1.0;
         let mut stalls = 0;
+        let mut convexified = self.settings.hessian == HessianChoice::ConvexifiedUntilUnshifted;
         let c_slack: Vec<f64> = problem
             .constraints()
             .iter()
@@ -808,8 +841,10 @@ impl Minimizer {
             self.counts.hessians += 1;
             let nu = self.nu.clone();
             let mut hv = std::mem::take(&mut self.h_values);
-            self.assembly.lagrangian_hessian(problem, x, &nu, &mut hv);
+            self.assembly
+                .lagrangian_hessian(problem, x, &nu, convexified, &mut hv);
             self.h_values = hv;
+            let step_convexified = convexified;
             if self.h_values.iter().any(|v| !v.is_finite()) {
                 break Err(self.fail(Failure::NonFinite("Hessian"), *iteration, last));
             }
@@ -823,6 +858,11 @@ impl Minimizer {
                     Ok((s, tries)) => {
                         shift = s;
                         factorizations += tries;
+                        self.factor_convexified = convexified;
+                        // Convex enough for the exact Hessian from the next iteration on.
+                        if convexified && s == 0.0 {
+                            convexified = false;
+                        }
                     }
                     Err((s, reason)) => {
                         kind = StepKind::Gradient;
@@ -897,6 +937,7 @@ impl Minimizer {
                     factorizations,
                     info,
                     kind,
+                    step_convexified,
                     start,
                 );
                 observer(&rec);
@@ -961,6 +1002,7 @@ impl Minimizer {
                 factorizations,
                 info,
                 kind,
+                step_convexified,
                 start,
             );
             observer(&rec);
@@ -983,6 +1025,7 @@ impl Minimizer {
         factorizations: usize,
         info: Option<crate::kkt::StepInfo>,
         kind: StepKind,
+        convexified: bool,
         start: Instant,
     ) -> IterationRecord {
         IterationRecord {
@@ -998,6 +1041,7 @@ impl Minimizer {
             cg_iterations: info.map_or(0, |i| i.cg_iterations),
             negative_curvature: info.is_some_and(|i| i.negative_curvature),
             kind,
+            convexified,
             seconds: start.elapsed().as_secs_f64(),
         }
     }

@@ -500,14 +500,10 @@ impl SmoothFunction for ElasticFunction {
         }
     }
     fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
-        h.fill(0.0);
-        let ok = self
-            .pattern
-            .sink(0, 1.0, h)
-            .and_then(|mut sink| self.inner.add_hessian(x, &mut sink));
-        if ok.is_err() {
-            h.fill(f64::NAN);
-        }
+        self.fill_hessian(x, None, false, h);
+    }
+    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        self.fill_hessian(x, None, true, h);
     }
     fn hessian_elements(&self) -> Option<Vec<Vec<u32>>> {
         let mut stencils = elastic::Stencils::new();
@@ -519,11 +515,28 @@ impl SmoothFunction for ElasticFunction {
         )
     }
     fn weighted_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
+        self.fill_hessian(x, Some(weights), false, h);
+    }
+    fn weighted_convexified_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
+        self.fill_hessian(x, Some(weights), true, h);
+    }
+}
+
+impl ElasticFunction {
+    /// The (weighted, convexified) Hessian values; NaN everywhere if the functional fails.
+    fn fill_hessian(&self, x: &[f64], weights: Option<&[f64]>, convexified: bool, h: &mut [f64]) {
         h.fill(0.0);
-        let ok = self
-            .pattern
-            .weighted_sink(0, 1.0, weights, h)
-            .and_then(|mut sink| self.inner.add_hessian(x, &mut sink));
+        let sink = match weights {
+            Some(w) => self.pattern.weighted_sink(0, 1.0, w, h),
+            None => self.pattern.sink(0, 1.0, h),
+        };
+        let ok = sink.and_then(|mut sink| {
+            if convexified {
+                self.inner.add_convexified_hessian(x, &mut sink)
+            } else {
+                self.inner.add_hessian(x, &mut sink)
+            }
+        });
         if ok.is_err() {
             h.fill(f64::NAN);
         }

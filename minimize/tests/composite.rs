@@ -210,3 +210,38 @@ fn branch_tension_equals_the_fluid_area_multiplier() {
         assert!(e.to_string().contains("relative_step"), "{e}");
     }
 }
+
+#[test]
+fn a_failed_convexified_first_attempt_runs_again_with_the_exact_volume_stage() {
+    // A stiffness ramp in one jump of 10⁴ with a 60-iteration stage budget cannot advance at its
+    // full increment. The first attempt (convexified volume stage) gives up there; the second,
+    // with the exact volume stage, halves the increment as before and converges.
+    let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
+    let mut protocol = Protocol::new(spec, 1e-4, 0.4, 0.99);
+    protocol.young_factor = 1e4;
+    protocol.rounds = 1;
+    protocol.stage_settings.max_iterations = 60;
+    let mut volume_stages = 0;
+    let r = relax_composite(&protocol, &mut |p| {
+        if let minimize::Progress::Stage(s) = p {
+            if matches!(s.stage, minimize::Stage::ReducedVolume(_)) {
+                volume_stages += 1;
+            }
+        }
+    })
+    .unwrap();
+    let why = r
+        .exact_fallback
+        .as_deref()
+        .expect("the first attempt failed");
+    assert!(why.contains("Young modulus continuation stuck"), "{why}");
+    assert_eq!(volume_stages, 2, "two attempts, one volume stage each");
+    assert_converged_minimum(&r, 0.08, 0.1, "after the fallback");
+    // The default protocol needs no fallback on this mesh.
+    let plain = relax_composite(
+        &Protocol::new(r.mesh.spec.clone(), 1e-4, 0.4, 0.99),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(plain.exact_fallback.is_none());
+}

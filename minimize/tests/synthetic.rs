@@ -556,3 +556,58 @@ fn stiff_quadratic_at_the_rounding_floor_is_converged() {
         assert!((x - t).abs() < 1e-12, "{x} vs {t}");
     }
 }
+
+#[test]
+fn convexified_hessian_until_unshifted_reaches_the_exact_minimum() {
+    // Double wells coupled by springs, started on the hump where the exact Hessian is
+    // indefinite: the convexified Hessian is used until a factorisation needs no shift, then the
+    // exact one converges quadratically to the same kind of minimum (a stationary point with a
+    // positive definite Hessian).
+    let f = CoupledWells { n: 30, c: 0.05 };
+    let x0: Vec<f64> = (0..30).map(|i| 0.02 * (i as f64 * 0.9).sin()).collect();
+    check_derivatives(&f, &x0, 1e-6);
+    let mut p = Problem::new(30).unwrap();
+    p.add_term("wells", Box::new(CoupledWells { n: 30, c: 0.05 }), 1.0)
+        .unwrap();
+    let settings = Settings {
+        hessian: minimize::HessianChoice::ConvexifiedUntilUnshifted,
+        ..Settings::default()
+    };
+    let mut solver = Minimizer::new(&p, settings).unwrap();
+    let mut kinds = Vec::new();
+    let out = solver
+        .minimize_with(&p, &x0, &mut |r| kinds.push((r.convexified, r.shift)))
+        .unwrap();
+    assert!(
+        out.state.gradient < 1e-9,
+        "gradient {:e}",
+        out.state.gradient
+    );
+    assert!(out.lowest_eigenvalue.unwrap() > 0.0);
+    // It starts convexified, switches once, after the first unshifted factorisation, and ends
+    // exact (quadratic convergence: the last steps shrink at least quadratically).
+    assert!(kinds[0].0, "{kinds:?}");
+    let switch = kinds
+        .iter()
+        .position(|k| !k.0)
+        .expect("switches to the exact Hessian");
+    assert!(kinds[..switch].iter().all(|k| k.0) && kinds[switch..].iter().all(|k| !k.0));
+    assert_eq!(kinds[switch - 1].1, 0.0, "{kinds:?}");
+    let steps: Vec<f64> = out.history.iter().map(|r| r.newton_step).collect();
+    let k = steps.len();
+    assert!(
+        steps[k - 1] <= 10.0 * steps[k - 2].powi(2) + 1e-14,
+        "{steps:?}"
+    );
+    // The exact Hessian from the same start needs a shift of the size of its negative
+    // curvature (about 1 here) on the hump; the convexified one only a rounding-level one.
+    let mut exact = Minimizer::new(&p, Settings::default()).unwrap();
+    let mut shifts = Vec::new();
+    exact
+        .minimize_with(&p, &x0, &mut |r| shifts.push(r.shift))
+        .unwrap();
+    assert!(
+        shifts[0] > 1e6 * kinds[0].1.max(f64::MIN_POSITIVE),
+        "{shifts:?} vs {kinds:?}"
+    );
+}

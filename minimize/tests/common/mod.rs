@@ -487,3 +487,66 @@ pub fn check_derivatives(f: &dyn SmoothFunction, x: &[f64], tol: f64) {
         }
     }
 }
+
+/// A nonconvex energy with a convexified Hessian: Σ (x_i² − 1)² / 4 + ½ c Σ (x_i − x_{i+1})², whose
+/// exact Hessian (3x_i² − 1 on the diagonal) is indefinite for |x_i| < 1/√3 and whose convexified
+/// one clamps that part at 0 (double wells coupled by springs).
+pub struct CoupledWells {
+    pub n: usize,
+    pub c: f64,
+}
+
+impl CoupledWells {
+    fn fill(&self, x: &[f64], h: &mut [f64], convexified: bool) {
+        // pattern: diagonal i at 2i, off-diagonal (i + 1, i) at 2i + 1
+        for i in 0..self.n {
+            let well = 3.0 * x[i] * x[i] - 1.0;
+            let springs = if i == 0 || i + 1 == self.n { 1.0 } else { 2.0 };
+            h[2 * i] = if convexified { well.max(0.0) } else { well } + self.c * springs;
+            if i + 1 < self.n {
+                h[2 * i + 1] = -self.c;
+            }
+        }
+    }
+}
+
+impl SmoothFunction for CoupledWells {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut p = Vec::new();
+        for i in 0..self.n {
+            p.push((i, i));
+            if i + 1 < self.n {
+                p.push((i + 1, i));
+            }
+        }
+        p
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let wells: f64 = x.iter().map(|v| 0.25 * (v * v - 1.0).powi(2)).sum();
+        let springs: f64 = x
+            .windows(2)
+            .map(|w| 0.5 * self.c * (w[0] - w[1]).powi(2))
+            .sum();
+        wells + springs
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        for i in 0..self.n {
+            g[i] = x[i] * (x[i] * x[i] - 1.0);
+            if i > 0 {
+                g[i] += self.c * (x[i] - x[i - 1]);
+            }
+            if i + 1 < self.n {
+                g[i] += self.c * (x[i] - x[i + 1]);
+            }
+        }
+    }
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        self.fill(x, h, false);
+    }
+    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) {
+        self.fill(x, h, true);
+    }
+}

@@ -74,6 +74,10 @@ pub struct VesicleOutput {
     pub facets: usize,
     /// Wall time, seconds (all levels).
     pub seconds: f64,
+    /// Why the composite protocol ran a second time with the exact volume-stage Hessian (the
+    /// first attempt's error; `minimize::Relaxation::exact_fallback`); absent if it did not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_fallback: Option<String>,
     /// The Richardson estimate over the base mesh and the `mesh.refinements` levels (absent without them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh_convergence: Option<MeshConvergenceOutput>,
@@ -202,11 +206,11 @@ impl VesicleInputs<'_> {
         let compute =
             |e: minimize::MinimizeError| XtaskError::Compute(format!("vesicle minimisation: {e}"));
         let mut levels = Vec::new();
-        let (surface, x, report, outcome, iterations) = if phi == 0.0 {
+        let (surface, x, report, outcome, iterations, exact_fallback) = if phi == 0.0 {
             let (surface, problem, outcome) = relax_fluid(facets, v).map_err(compute)?;
             let report = problem.report(&outcome.state.x).map_err(compute)?;
             let it = outcome.iterations;
-            (surface, outcome.state.x.clone(), report, outcome, it)
+            (surface, outcome.state.x.clone(), report, outcome, it, None)
         } else {
             let spec = mesh::CompositeSpec::new(alpha, phi, facets);
             let h0 = spec
@@ -226,6 +230,11 @@ impl VesicleInputs<'_> {
                 .map_err(|e| {
                     XtaskError::Compute(format!("vesicle minimisation{label}: {e}"))
                 })?;
+                if let Some(why) = &r.exact_fallback {
+                    eprintln!(
+                        "[vesicle{label}] ran again with the exact volume-stage Hessian after: {why}"
+                    );
+                }
                 Ok::<_, XtaskError>((r, t0.elapsed().as_secs_f64()))
             };
             let level = |r: &minimize::Relaxation, s: f64, seconds: f64| MeshLevel {
@@ -248,7 +257,15 @@ impl VesicleInputs<'_> {
                 levels.push(level(&rf, s, seconds));
             }
             let x = r.outcome.state.x.clone();
-            (r.mesh.surface.clone(), x, r.report, r.outcome, r.iterations)
+            let fallback = r.exact_fallback.clone();
+            (
+                r.mesh.surface.clone(),
+                x,
+                r.report,
+                r.outcome,
+                r.iterations,
+                fallback,
+            )
         };
         let mesh_convergence = if levels.is_empty() {
             None
@@ -290,6 +307,7 @@ impl VesicleInputs<'_> {
             iterations,
             facets: surface.n_facets(),
             seconds: start.elapsed().as_secs_f64(),
+            exact_fallback,
             mesh_convergence,
         })
     }
