@@ -276,8 +276,7 @@ impl Assembly {
         self.scratch_gradient = scratch;
     }
 
-    /// Hessian of the Lagrangian ∇²E + Σ\_k ν\_k ∇²c\_k into `values` (pattern order).
-    /// Reduced Hessian of the Lagrangian, Σ w ∇²E_t + Σ ν_k ∇²c_k, into `values`; with
+    /// Hessian of the Lagrangian Σ w ∇²E\_t + Σ\_k ν\_k ∇²c\_k into `values` (pattern order); with
     /// `convexified`, the energy terms contribute their convexified Hessians
     /// ([`crate::SmoothFunction::convexified_hessian_values`]) and the constraints their exact ones.
     pub(crate) fn lagrangian_hessian(

@@ -130,9 +130,10 @@ pub struct Protocol {
     /// protocol fails with the convexified choice (it then gives up at the first stiffness stage
     /// that does not converge), [`relax_composite`] runs it again with the exact one
     /// ([`Relaxation::exact_fallback`]). Measured on issue 6's grid (16 points,
-    /// t/R = 10⁻⁴, README): the same minima to 1.4·10⁻⁵ or better; α = 3.5, φs = 0.02,
-    /// v̄ = 0.985 in 325 iterations instead of 840, α = 2.1, φs = 0.02, v̄ = 0.985 in 239 instead
-    /// of 319; one point (α = 3.5, φs = 0.02, v̄ = 0.995) needs the fallback.
+    /// t/R = 10⁻⁴, README): the same minima to 2.1·10⁻⁵ (one point reaches a minimum 8.7·10⁻⁵
+    /// lower); α = 3.5, φs = 0.02, v̄ = 0.985 in 325 iterations instead of 840, α = 2.1,
+    /// φs = 0.02, v̄ = 0.985 in 239 instead of 319; one point (α = 3.5, φs = 0.02, v̄ = 0.995)
+    /// needs the fallback.
     pub volume_hessian: HessianChoice,
 }
 

@@ -79,8 +79,8 @@ pub enum HessianChoice {
     /// of a few 10³ instead; once no shift is needed the region is convex enough for the exact
     /// Hessian, which then converges quadratically (the convexified one only linearly).
     /// Measured on the first stage of the composite-vesicle protocol (the shape relaxing from
-    /// the two-cap start at Y = 10⁴) at α = 3.5, φs = 0.02, v̄ = 0.985 (15036 facets): 237
-    /// iterations instead of 752; the whole point 325 iterations and 24 CPU s instead of 840
+    /// the two-cap start at Y = 10⁴) at α = 3.5, φs = 0.02, v̄ = 0.985 (15036 facets): 239
+    /// iterations instead of 752; the whole point 325 iterations and 23 CPU s instead of 840
     /// and 75 s.
     ConvexifiedUntilUnshifted,
 }
@@ -858,11 +858,7 @@ impl Minimizer {
                     Ok((s, tries)) => {
                         shift = s;
                         factorizations += tries;
-                        self.factor_convexified = convexified;
-                        // Convex enough for the exact Hessian from the next iteration on.
-                        if convexified && s == 0.0 {
-                            convexified = false;
-                        }
+                        self.factor_convexified = step_convexified;
                     }
                     Err((s, reason)) => {
                         kind = StepKind::Gradient;
@@ -902,6 +898,10 @@ impl Minimizer {
                 // The factor was too close to singular along a constraint direction
                 // for the bordered solve (cancellation): raise the shift.
                 above = shift.max(f64::MIN_POSITIVE);
+            }
+            // Convex enough for the exact Hessian from the next iteration on.
+            if step_convexified && kind == StepKind::Newton && shift == 0.0 {
+                convexified = false;
             }
             let newton_step = if kind == StepKind::Newton && d.iter().all(|v| v.is_finite()) {
                 norm_inf(&d)

@@ -10,11 +10,11 @@ use nalgebra::{SMatrix, SymmetricEigen};
 
 macro_rules! projection {
     ($name:ident, $n:literal) => {
-        #[doc = concat!("P(A) for a ", stringify!($n), " × ", stringify!($n), " symmetric matrix (only its lower triangle is read).")]
+        #[doc = concat!("P(A) for a symmetric ", stringify!($n), " × ", stringify!($n), " matrix A (A itself if it is positive semidefinite).")]
         pub fn $name(a: &SMatrix<f64, $n, $n>) -> SMatrix<f64, $n, $n> {
             let eigen = SymmetricEigen::new(*a);
             if eigen.eigenvalues.iter().all(|&l| l >= 0.0) {
-                return eigen.recompose();
+                return *a;
             }
             let clamped = eigen.eigenvalues.map(|l| l.max(0.0));
             let q = eigen.eigenvectors;
