@@ -41,8 +41,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 converged += 1;
                 println!(
-                    "| {alpha:.3} | {phi:.4} | {v:.4} | {} | converged | {:.6} | {:.1e} | {:.2e} | {:.1} |",
+                    "| {alpha:.3} | {phi:.4} | {v:.4} | {} | converged{} | {:.6} | {:.1e} | {:.2e} | {:.1} |",
                     r.mesh.surface.n_facets(),
+                    if r.exact_fallback.is_some() { " (exact fallback)" } else { "" },
                     rep.energy_over_8pi_b,
                     r.outcome.state.step,
                     r.full_space_lowest_eigenvalue.unwrap_or(f64::NAN),

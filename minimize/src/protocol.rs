@@ -127,7 +127,7 @@ pub struct Protocol {
     /// The Hessian of the volume stages (the shape relaxing at the lowest stiffness, from the
     /// start far from equilibrium); default [`HessianChoice::ConvexifiedUntilUnshifted`]. The
     /// stiffness stages and the final run use their settings' choice (exact by default). If the
-    /// protocol fails with the convexified choice (it then gives up at the first stiffness stage
+    /// protocol fails with the convexified choice (it then gives up at the second stiffness stage
     /// that does not converge), [`relax_composite`] runs it again with the exact one
     /// ([`Relaxation::exact_fallback`]). Measured on issue 6's grid (16 points,
     /// t/R = 10⁻⁴, README): the same minima to 2.1·10⁻⁵ (one point reaches a minimum 8.7·10⁻⁵
@@ -339,11 +339,17 @@ struct Continuation<'a> {
     stages: Vec<StageRecord>,
     iterations: usize,
     converged_once: bool,
-    /// Give up at the first stiffness stage that does not converge instead of halving the
-    /// increment (the first attempt of [`relax_composite`] with a convexified volume stage,
-    /// which then runs again with the exact one).
-    fail_fast: bool,
+    /// Give up after this many stiffness stages that did not converge, instead of halving the
+    /// increment until it is 1/64 of the full one (the first attempt of [`relax_composite`] with
+    /// a convexified volume stage, which then runs again with the exact one).
+    failed_stage_budget: Option<usize>,
 }
+
+/// Failed stiffness stages after which the first attempt of [`relax_composite`] with a
+/// convexified volume stage gives up (measured: on α = 3.5, φs = 0.02, v̄ = 0.995 the stuck ramp
+/// fails ten stages; where one stage fails and its halved increment passes, as at α = 3.26,
+/// φs = 0.034, v̄ = 0.995 at Y = 10⁶, giving up at the first failure would rerun the whole protocol).
+const CONVEXIFIED_FAILED_STAGE_BUDGET: usize = 2;
 
 impl Continuation<'_> {
     /// One stage: set the value, warm start from `x` (re-averaged), keep x on success.
@@ -492,6 +498,7 @@ impl Continuation<'_> {
         let full = self.protocol.young_factor.ln();
         let mut y = from;
         let mut log_step = full;
+        let mut failed = 0;
         while y < to * (1.0 - 1e-12) {
             let next = (y * log_step.exp()).min(to);
             match self.stage(Stage::YoungModulus(next), observer) {
@@ -501,7 +508,9 @@ impl Continuation<'_> {
                 }
                 Err(e) => {
                     log_step *= 0.5;
-                    if self.fail_fast || log_step < full / 64.0 {
+                    failed += 1;
+                    let out_of_budget = self.failed_stage_budget.is_some_and(|b| failed >= b);
+                    if out_of_budget || log_step < full / 64.0 {
                         return Err(MinimizeError::ContinuationFailed {
                             stage: "Young modulus",
                             reached: y,
@@ -577,7 +586,7 @@ pub fn relax_composite(
         // The convexified volume stage ends in a slightly different state than the exact one
         // (a nearby minimum of the stage); where the stiffness ramp cannot advance from it
         // (measured: one point of issue 6's grid, α = 3.5, φs = 0.02, v̄ = 0.995, whose ramp then
-        // sticks at Y ≈ 4.5·10⁷), the first attempt gives up at its first stiffness stage that
+        // sticks at Y ≈ 4.5·10⁷), the first attempt gives up at its second stiffness stage that
         // does not converge and the protocol runs again with the exact volume stage, which halves
         // its stiffness increments on failure as before.
         Err(e)
@@ -750,7 +759,8 @@ fn relax_on(
         stages: Vec::new(),
         iterations: 0,
         converged_once: false,
-        fail_fast: protocol.volume_hessian != HessianChoice::Exact,
+        failed_stage_budget: (protocol.volume_hessian != HessianChoice::Exact)
+            .then_some(CONVEXIFIED_FAILED_STAGE_BUDGET),
     };
     c.ramp_volume(v0, observer)?;
     c.ramp_young(y0, young, observer)?;
@@ -932,7 +942,7 @@ impl Relaxation {
             stages: Vec::new(),
             iterations: 0,
             converged_once: true,
-            fail_fast: false,
+            failed_stage_budget: None,
         };
         c.solver.set_settings(protocol.stage_settings.clone())?;
         let result = c

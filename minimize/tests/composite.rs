@@ -214,8 +214,9 @@ fn branch_tension_equals_the_fluid_area_multiplier() {
 #[test]
 fn a_failed_convexified_first_attempt_runs_again_with_the_exact_volume_stage() {
     // A stiffness ramp in one jump of 10⁴ with a 60-iteration stage budget cannot advance at its
-    // full increment. The first attempt (convexified volume stage) gives up there; the second,
-    // with the exact volume stage, halves the increment as before and converges.
+    // full increment, nor at half of it (in log Y). The first attempt (convexified volume stage)
+    // gives up after those two failed stages; the second, with the exact volume stage, halves
+    // the increment further as before and converges.
     let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
     let mut protocol = Protocol::new(spec, 1e-4, 0.4, 0.99);
     protocol.young_factor = 1e4;
