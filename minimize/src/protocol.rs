@@ -76,8 +76,8 @@ pub enum Progress<'a> {
 pub enum Start {
     /// The mesh as generated: flat top on a spherical cap (SI section 4, v̄ ≈ 0.77).
     FlatTop,
-    /// The same mesh re-embedded as a sphere with a flat slice near the target v̄
-    /// ([`crate::embedding::sliced_sphere`]); the default.
+    /// The same mesh re-embedded on two spherical caps whose discrete v̄ is the target
+    /// ([`crate::embedding::two_cap_embedding`]); the default.
     TwoCaps,
 }
 

@@ -387,7 +387,7 @@ impl Functional for BendingEnergy {
     }
     /// The Hessian with `∇²e` of every vertex energy (7 × 7, in the star sums F, N, A) and the
     /// adjoint Hessian of every facet (9 × 9) projected onto the positive semidefinite cone
-    /// ([`psd`](crate::kernels::psd)): `Σ_v J_vᵀ P(∇²e_v) J_v + Σ_f P(B ∇²φ_f)`, positive
+    /// ([`psd`]): `Σ_v J_vᵀ P(∇²e_v) J_v + Σ_f P(B ∇²φ_f)`, positive
     /// semidefinite. Its negative curvature, which the exact Hessian has at the finest vertices
     /// of a graded mesh far from equilibrium (the inertia-control shift of `minimize` then grows
     /// like 1/h⁴), is gone.
