@@ -3,6 +3,10 @@
 //! facets; issue 6, "an xtask command runs both and records the table in a report"), and each from
 //! the other's final state.
 
+mod common;
+
+use common::*;
+
 use std::process::Command;
 
 #[test]
@@ -19,8 +23,7 @@ fn smoke_point_has_both_programs_energies() {
         .arg(&dir)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
+    let stderr = assert_success(&out);
     let md = std::fs::read_to_string(dir.join("minimizer_vs_evolver.md")).unwrap();
     assert!(
         md.contains("| ours E/8πB |") && md.contains("| Evolver E/8πB |"),
@@ -97,8 +100,7 @@ fn smoke_point_cross_starts() {
         .arg(&dir)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
+    let stderr = assert_success(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("| Evolver E/8πB |") && stdout.contains("| Ev. from ours: ΔE₀ |"),

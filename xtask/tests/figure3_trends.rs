@@ -5,6 +5,10 @@
 //! φs), and "for smaller solid domains ... the points at which elastic energy is minimal and where it diverges shift
 //! to higher inflations" (the rise toward v̄ = 1 is steeper for the larger φs).
 
+mod common;
+
+use common::*;
+
 use std::{collections::BTreeMap, path::PathBuf, process::Command};
 
 /// (α, φs, v̄) bit patterns -> E/(8πB).
@@ -22,11 +26,7 @@ fn run_scene() -> Energies {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut e = Energies::new();
     for p in v["sweep"]["points"].as_array().unwrap() {

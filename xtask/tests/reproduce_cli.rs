@@ -1,5 +1,9 @@
 //! `cargo xtask reproduce-figures` as a user runs it.
 
+mod common;
+
+use common::*;
+
 use std::process::Command;
 
 fn xtask() -> Command {
@@ -21,11 +25,7 @@ fn reproduce_figures_writes_data_and_report() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let csv = std::fs::read_to_string(dir.join("fig1c_phase.csv")).unwrap();
     assert!(csv.starts_with("dppc_wt_percent,temperature_c,solid_area_fraction,equilibrium_area\n"));
     assert_eq!(csv.lines().count(), 1 + 3 * 361);
@@ -116,8 +116,7 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         .arg(&dir)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
+    let stderr = assert_success(&out);
     assert!(!stderr.contains("ETA"), "no point was recomputed: {stderr}");
     let csv = std::fs::read_to_string(dir.join("fig2_predicted_shapes.csv")).unwrap();
     let mut lines = csv.lines();

@@ -1,15 +1,15 @@
 //! The scene runner as a user meets it: the binary, real files, exit codes and messages.
 
-use std::{path::PathBuf, process::Command};
+mod common;
+
+use common::*;
+
+use std::process::Command;
 
 fn xtask() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_xtask"));
     c.current_dir(env!("CARGO_MANIFEST_DIR")).arg("scene");
     c
-}
-
-fn scenes_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes")
 }
 
 /// Writes `text` to a fresh scene file and runs it with `--json`.
@@ -34,11 +34,7 @@ fn scene_json_with(name: &str, extra: &[&std::ffi::OsStr]) -> serde_json::Value 
         .args(extra)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 

@@ -2,16 +2,16 @@
 //! scene runs and resumes, bad keys fail with exit code 2 and a message naming them, and a sweep killed with SIGKILL
 //! in the middle and restarted ends with every point in the results file exactly once.
 
+mod common;
+
+use common::*;
+
 use std::{
     collections::BTreeMap,
     path::{Path, PathBuf},
     process::{Command, Stdio},
     time::{Duration, Instant},
 };
-
-fn scenes_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes")
-}
 
 /// A fresh working folder per test (the sweep's relative `output` lands there).
 fn workdir(name: &str) -> PathBuf {
@@ -45,11 +45,7 @@ fn selection_sweep_example_runs_and_resumes() {
     let dir = workdir("example");
     let file = scenes_dir().join("selection-sweep.toml");
     let out = scene(&dir, &file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let sweep = &v["sweep"];
     let n = sweep["points"].as_array().unwrap().len();
@@ -210,11 +206,7 @@ fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
     let killed_with = killed_with.expect("a first point within 600 s");
     assert!(killed_with < 6, "killed in the middle, not at the end");
     let out = scene(&dir, &file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let skipped = v["sweep"]["skipped"].as_u64().unwrap() as usize;
     let failed = v["sweep"]["failed"].as_u64().unwrap() as usize;
