@@ -4,7 +4,8 @@
 //! `cargo run --release -p minimize --example relax_composite -- [alpha] [phi_s] [v] [facets] [t_over_r] [stiffen_to_t_over_r]`
 //!
 //! A `v` of 0 means "the generated mesh's own v̄ + 0.02" (the flat-top test's case);
-//! `VERBOSE=1` prints every iteration.
+//! `VERBOSE=1` prints every iteration; `REFINE=s` relaxes the uniformly refined mesh
+//! (`mesh::CompositeSpec::uniformly_refined(s)`, one level of `mesh_convergence --uniform`).
 
 use minimize::{relax_composite, Progress, Protocol};
 
@@ -36,6 +37,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .and_then(|s| s.parse().ok())
     {
         spec.outline_edge = Some(h);
+    }
+    // REFINE=s: the whole size field scaled by 1/s (`CompositeSpec::uniformly_refined`, one level
+    // of the `mesh_convergence` example's `--uniform` ladder).
+    if let Some(s) = std::env::var("REFINE").ok().and_then(|s| s.parse().ok()) {
+        spec = spec.uniformly_refined(s)?;
     }
     let mut protocol = Protocol::new(spec, t_over_r, 0.4, reduced_volume);
     // Knobs: AVERAGING (fraction, default 0.5), FLAT_TOP=1 (start from the SI mesh as
