@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use elastic::{BendingEnergy, Functional, HessianPattern, Model, Parameters, StarKind};
+use elastic::{BendingEnergy, Functional, HessianPattern, Parameters, StarKind};
 use nalgebra::DMatrix;
 
 fn assemble(f: &dyn Functional, x: &[f64], convexified: bool, weights: Option<&[f64]>) -> Vec<f64> {
@@ -88,18 +88,16 @@ fn convexified_hessian_agrees_on_both_paths_with_weights_and_in_the_total() {
     assert!((0..hp.len()).all(|k| (ha[k] + hb[k] - hp[k]).abs() <= 1e-13 * scale));
 
     // The total: convexified bending plus the exact strain and line Hessians.
-    let (capped, reference) = capped_sphere(1, 0.5);
-    let m = Model::new(
-        &capped,
-        &reference,
+    let (_, m, x0) = capped_model(
+        1,
+        0.5,
         &Parameters {
             young_modulus: 1e4,
             line_tension: 0.3,
             ..Parameters::default()
         },
-    )
-    .unwrap();
-    let xm = perturbed(&flat(&capped), 0.02, 7);
+    );
+    let xm = perturbed(&x0, 0.02, 7);
     let total = dense(&m.energy, &assemble(&m.energy, &xm, true, None));
     let mut parts = DMatrix::zeros(total.nrows(), total.ncols());
     for t in m.energy.terms() {

@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use elastic::diagnostics::{energy_split, gaussian_curvature, vertex_densities};
-use elastic::{Functional, Model, Parameters};
+use elastic::{Functional, Parameters};
 use std::f64::consts::PI;
 
 #[test]
@@ -29,17 +29,15 @@ fn gaussian_curvature_split_sums_to_4pi_and_flat_solid_has_none() {
 
 #[test]
 fn energy_split_adds_up_to_total() {
-    let (s, reference) = capped_sphere(2, 0.6);
-    let m = Model::new(
-        &s,
-        &reference,
+    let (s, m, x0) = capped_model(
+        2,
+        0.6,
         &Parameters {
             line_tension: 0.3,
             ..Parameters::default()
         },
-    )
-    .unwrap();
-    let x = perturbed(&flat(&s), 0.01, 5);
+    );
+    let x = perturbed(&x0, 0.01, 5);
     let split = energy_split(&s, &m, &x).unwrap();
     let total = m.energy.value(&x).unwrap();
     assert!((split.total() - total).abs() < 1e-12 * total);

@@ -14,15 +14,13 @@ fn model(y: f64, sigma: f64, kind: StarKind) -> (Model, Vec<f64>) {
 
 /// Capped icosphere(1) whose solid is every facet with centroid above `z0`.
 fn model_on(y: f64, sigma: f64, kind: StarKind, z0: f64) -> (Model, Vec<f64>) {
-    let (s, reference) = capped_sphere(1, z0);
     let p = Parameters {
         young_modulus: y,
         line_tension: sigma,
         bending: kind,
         ..Parameters::default()
     };
-    let m = Model::new(&s, &reference, &p).unwrap();
-    let x = flat(&s);
+    let (_, m, x) = capped_model(1, z0, &p);
     (m, x)
 }
 

@@ -56,6 +56,19 @@ pub fn capped_sphere(subdivisions: u32, z0: f64) -> (Surface, Vec<Vector3<f64>>)
     (s, reference)
 }
 
+/// The [`elastic::Model`] of [`capped_sphere`]`(subdivisions, z0)` with `parameters`, and the
+/// mesh's positions as a flat coordinate vector.
+pub fn capped_model(
+    subdivisions: u32,
+    z0: f64,
+    parameters: &elastic::Parameters,
+) -> (Surface, elastic::Model, Vec<f64>) {
+    let (s, reference) = capped_sphere(subdivisions, z0);
+    let m = elastic::Model::new(&s, &reference, parameters).unwrap();
+    let x = flatten(s.positions());
+    (s, m, x)
+}
+
 pub fn flat(s: &Surface) -> Vec<f64> {
     flatten(s.positions())
 }
