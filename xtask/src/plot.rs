@@ -66,7 +66,8 @@ pub struct Chart {
     pub x_reversed: bool,
     /// Fixed y range; computed from the data if `None`.
     pub y_range: Option<(f64, f64)>,
-    /// Put the legend in the lower right corner instead of the upper right.
+    /// Prefer the lower right corner for the legend instead of the upper right. The legend goes to
+    /// the preferred corner unless another corner covers fewer of the curves ([`legend_corner`]).
     pub legend_lower_right: bool,
     /// A field drawn as cells coloured by level, under the series.
     pub heatmap: Option<Heatmap>,
@@ -270,7 +271,154 @@ pub fn legend_number(v: f64) -> String {
     rounded.to_string()
 }
 
+/// A corner of the plotting area for the legend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Corner {
+    UpperRight,
+    LowerRight,
+    MiddleRight,
+    UpperLeft,
+    LowerLeft,
+    MiddleLeft,
+}
+
+/// The place whose legend box (a fraction `w` × `h` of the plotting area) covers the fewest sample
+/// points of the curves, the preferred places first on a tie: `preferred`, then the other right
+/// corner, the middle of the right side, then the left side likewise. Curves are sampled along their segments (20 points each) in the
+/// area's unit square (x0..x1 × y0..y1, x reversed if `x_reversed`), so a straight line through
+/// the box counts as well as its end points.
+pub(crate) fn legend_corner(
+    series: &[Series],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    x_reversed: bool,
+    (w, h): (f64, f64),
+    preferred: Corner,
+) -> Corner {
+    let (sx, sy) = (x1 - x0, y1 - y0);
+    if !(sx.abs() > 0.0 && sy.abs() > 0.0) {
+        return preferred;
+    }
+    let unit = |(x, y): (f64, f64)| {
+        let u = (x - x0) / sx;
+        (if x_reversed { 1.0 - u } else { u }, (y - y0) / sy)
+    };
+    let mut samples = Vec::new();
+    for s in series {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .map(unit)
+            .collect();
+        samples.extend(pts.iter().copied());
+        if s.draw != Draw::Markers {
+            for seg in pts.windows(2) {
+                let ((a, b), (c, d)) = (seg[0], seg[1]);
+                samples.extend((1..20).map(|k| {
+                    let t = k as f64 / 20.0;
+                    (a + t * (c - a), b + t * (d - b))
+                }));
+            }
+        }
+    }
+    let inside = |corner: Corner| {
+        // Which side, and the box's vertical extent: at the top, at the bottom, or centred.
+        let top = (1.0 - h, 1.0);
+        let bottom = (0.0, h);
+        let middle = (0.5 - 0.5 * h, 0.5 + 0.5 * h);
+        let (right, (v0, v1)) = match corner {
+            Corner::UpperRight => (true, top),
+            Corner::LowerRight => (true, bottom),
+            Corner::MiddleRight => (true, middle),
+            Corner::UpperLeft => (false, top),
+            Corner::LowerLeft => (false, bottom),
+            Corner::MiddleLeft => (false, middle),
+        };
+        samples
+            .iter()
+            .filter(|&&(u, v)| {
+                let in_u = if right { u >= 1.0 - w } else { u <= w };
+                in_u && (v0..=v1).contains(&v) && (0.0..=1.0).contains(&u)
+            })
+            .count()
+    };
+    use Corner::*;
+    let order = match preferred {
+        LowerRight => [
+            LowerRight,
+            UpperRight,
+            MiddleRight,
+            UpperLeft,
+            LowerLeft,
+            MiddleLeft,
+        ],
+        UpperLeft => [
+            UpperLeft,
+            LowerLeft,
+            MiddleLeft,
+            UpperRight,
+            LowerRight,
+            MiddleRight,
+        ],
+        LowerLeft => [
+            LowerLeft,
+            UpperLeft,
+            MiddleLeft,
+            LowerRight,
+            UpperRight,
+            MiddleRight,
+        ],
+        MiddleLeft => [
+            MiddleLeft,
+            UpperLeft,
+            LowerLeft,
+            UpperRight,
+            LowerRight,
+            MiddleRight,
+        ],
+        MiddleRight => [
+            MiddleRight,
+            UpperRight,
+            LowerRight,
+            UpperLeft,
+            LowerLeft,
+            MiddleLeft,
+        ],
+        UpperRight => [
+            UpperRight,
+            LowerRight,
+            MiddleRight,
+            UpperLeft,
+            LowerLeft,
+            MiddleLeft,
+        ],
+    };
+    // The first corner with the fewest covered samples (min_by_key keeps the first minimum).
+    order
+        .into_iter()
+        .min_by_key(|&c| inside(c))
+        .unwrap_or(preferred)
+}
+
 impl Chart {
+    /// The number of legend entries and the longest label (in characters).
+    fn legend_entries(&self) -> (usize, usize) {
+        let mut labels: Vec<usize> = self
+            .series
+            .iter()
+            .filter(|s| !s.label.is_empty())
+            .map(|s| s.label.chars().count())
+            .collect();
+        labels.extend(self.bands.iter().map(|b| b.2.chars().count()));
+        if let Some(h) = &self.heatmap {
+            // One entry per band, "a-b unit".
+            labels.extend((0..=h.levels.len()).map(|_| 12 + h.unit.chars().count()));
+        }
+        (labels.len(), labels.into_iter().max().unwrap_or(0))
+    }
+
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         let all = || self.series.iter().flat_map(|s| s.points.iter());
@@ -395,15 +543,40 @@ impl Chart {
                 }
             }
         }
+        // The legend box: 14 px labels (about 8 px per character), an 18 px key, 20 px per entry.
+        let preferred = if self.legend_lower_right {
+            Corner::LowerRight
+        } else {
+            Corner::UpperRight
+        };
+        let corner = if self.heatmap.is_some() {
+            preferred
+        } else {
+            let (entries, chars) = self.legend_entries();
+            let (pw, ph) = chart.plotting_area().dim_in_pixel();
+            let box_w = (8.0 * chars as f64 + 45.0) / f64::from(pw.max(1));
+            let box_h = (20.0 * entries as f64 + 14.0) / f64::from(ph.max(1));
+            legend_corner(
+                &self.series,
+                (x0, x1),
+                (y0, y1),
+                self.x_reversed,
+                (box_w, box_h),
+                preferred,
+            )
+        };
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font(("sans-serif", 14))
-            .position(if self.legend_lower_right {
-                SeriesLabelPosition::LowerRight
-            } else {
-                SeriesLabelPosition::UpperRight
+            .position(match corner {
+                Corner::UpperRight => SeriesLabelPosition::UpperRight,
+                Corner::LowerRight => SeriesLabelPosition::LowerRight,
+                Corner::MiddleRight => SeriesLabelPosition::MiddleRight,
+                Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+                Corner::MiddleLeft => SeriesLabelPosition::MiddleLeft,
             })
             .draw()
             .map_err(e)?;
@@ -413,7 +586,63 @@ impl Chart {
 
 #[cfg(test)]
 mod tests {
-    use super::legend_number;
+    use super::{legend_corner, legend_number, Corner, Draw, Series};
+    use plotters::style::RGBColor;
+
+    fn line(points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: "curve".into(),
+            points,
+            color: RGBColor(0, 0, 0),
+            draw: Draw::Line,
+        }
+    }
+
+    #[test]
+    fn the_legend_moves_off_the_curves() {
+        let (x, y, size) = ((0.0, 1.0), (0.0, 1.0), (0.3, 0.2));
+        // A horizontal line along the top (Figure 4's line-energy-dominated totals): the upper
+        // corners are covered, so the legend goes to the lower right.
+        let top = [line(vec![(0.0, 0.95), (1.0, 0.95)])];
+        assert_eq!(
+            legend_corner(&top, x, y, false, size, Corner::UpperRight),
+            Corner::LowerRight
+        );
+        // Two end points outside the box but the segment through it still counts.
+        let bottom = [line(vec![(0.0, 0.05), (1.0, 0.05)])];
+        assert_eq!(
+            legend_corner(&bottom, x, y, false, size, Corner::LowerRight),
+            Corner::UpperRight
+        );
+        // Nothing in the way: the preferred corner.
+        let middle = [line(vec![(0.0, 0.5), (1.0, 0.5)])];
+        assert_eq!(
+            legend_corner(&middle, x, y, false, size, Corner::LowerRight),
+            Corner::LowerRight
+        );
+        // A rising diagonal covers the lower left and upper right corners; a reversed x axis
+        // mirrors it onto the other two.
+        let diagonal = [line(vec![(0.0, 0.0), (1.0, 1.0)])];
+        assert_eq!(
+            legend_corner(&diagonal, x, y, false, size, Corner::UpperRight),
+            Corner::LowerRight
+        );
+        assert_eq!(
+            legend_corner(&diagonal, x, y, true, size, Corner::LowerRight),
+            Corner::UpperRight
+        );
+        // Lines along the top and the bottom (every corner covered): the middle of the right side.
+        let both = [top[0].clone(), bottom[0].clone()];
+        assert_eq!(
+            legend_corner(&both, x, y, false, size, Corner::UpperRight),
+            Corner::MiddleRight
+        );
+        // A degenerate range keeps the preferred corner.
+        assert_eq!(
+            legend_corner(&top, (1.0, 1.0), y, false, size, Corner::UpperRight),
+            Corner::UpperRight
+        );
+    }
 
     #[test]
     fn notes_wrap_at_spaces_within_the_width() {
