@@ -121,6 +121,19 @@ pub enum MeshError {
         /// What went wrong.
         message: String,
     },
+    /// A point of the target of [`crate::transfer::transfer_state`] lies on no facet of the source
+    /// along its ray from the source's centroid.
+    #[error("transfer: target point {point} at ({x:.6}, {y:.6}, {z:.6}) projects onto no facet of the source surface along the ray from its centroid (the source must be a closed surface star-shaped about its centroid, e.g. a generated composite mesh)")]
+    TransferMiss {
+        /// Index of the target point.
+        point: usize,
+        /// Its x coordinate.
+        x: f64,
+        /// Its y coordinate.
+        y: f64,
+        /// Its z coordinate.
+        z: f64,
+    },
     /// An I/O error.
     #[error("i/o error: {0}")]
     Io(#[from] std::io::Error),

@@ -30,6 +30,9 @@
 //! - [`io`]: `write_vtk`, `write_ply` (per-vertex / per-facet [`io::Field`]s), `read_ply`,
 //!   `read_obj`, `write_fe` (Surface Evolver datafile; [`io::FeOptions`] carries extra header
 //!   text such as quantity declarations and per-facet method instance names).
+//! - [`transfer`]: `transfer_state(source, source_state, target_points)` carries a state of one
+//!   triangulation onto another of the same surface (central projection, barycentric
+//!   interpolation; mesh continuation from a coarse relaxed state to a fine mesh).
 //! - [`MeshError`]: the crate's error enum.
 //!
 //! # Known limitations (measured)
@@ -53,6 +56,7 @@ mod planar;
 pub mod sphere;
 pub mod surface;
 pub mod topology;
+pub mod transfer;
 
 pub use composite::{composite_vesicle, CompositeMesh, CompositeSpec, WedgeSymmetry};
 pub use error::{MeshError, Result};

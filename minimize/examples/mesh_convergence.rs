@@ -11,19 +11,23 @@
 //! ([`mesh::CompositeSpec::uniformly_refined`]: background target × s_k², outline edge h0/s_k
 //! with h0 the default outline edge of `target`, the outline spacing's geometric bounds and
 //! the grading γ by 1/s_k), so that h = h0/s is a true mesh size and facets grow by about s_k².
+//! Each level starts from the relaxed state of the level before
+//! ([`minimize::relax_composite_from`]: mesh continuation, the same branch of minima on every
+//! level); `--fresh` relaxes every level from its own two-cap start instead.
 
-use minimize::{relax_composite, Protocol};
+use minimize::{relax_composite, relax_composite_from, Protocol, Relaxation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let uniform = args.iter().any(|a| a == "--uniform");
+    let fresh = args.iter().any(|a| a == "--fresh");
     let a: Vec<f64> = args
         .iter()
-        .filter(|a| *a != "--uniform")
+        .filter(|a| *a != "--uniform" && *a != "--fresh")
         .map(|s| s.parse())
         .collect::<Result<_, _>>()?;
     let usage = "usage: alpha phi_s v t_over_r target1 target2 target3 \
-                 | alpha phi_s v t_over_r --uniform target [s2 s3]";
+                 | alpha phi_s v t_over_r --uniform target [s2 s3] [--fresh]";
     if a.len() < 5 || (!uniform && a.len() != 7) || (uniform && a.len() != 5 && a.len() != 7) {
         return Err(usage.into());
     }
@@ -48,16 +52,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect()
     };
     let (mut h, mut e) = (Vec::new(), Vec::new());
+    // The last relaxed level, the start of the next one (uniform ladders, unless --fresh).
+    let mut previous: Option<Relaxation> = None;
     for (spec, size) in specs {
         let p = Protocol::new(spec, t, 0.4, v);
         // A failed level is reported (its error's message, not the state it keeps) and left out.
-        let r = match relax_composite(&p, &mut |_| {}) {
+        let result = match previous.as_ref().filter(|_| uniform && !fresh) {
+            Some(coarse) => relax_composite_from(&p, coarse, &mut |_| {}),
+            None => relax_composite(&p, &mut |_| {}),
+        };
+        let r = match result {
             Ok(r) => r,
             Err(err) => {
                 println!("level at h {size:?} failed: {err}");
                 continue;
             }
         };
+        if let Some(why) = &r.continuation_fallback {
+            println!("  (continuation failed, relaxed from the two-cap start: {why})");
+        }
         let n = r.mesh.surface.n_facets() as f64;
         h.push(size.unwrap_or((4.0 * std::f64::consts::PI / n).sqrt()));
         e.push(r.report.energy_over_8pi_b);
@@ -73,6 +86,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )),
             r.seconds
         );
+        previous = Some(r);
     }
     if e.len() < 2 {
         return Err("fewer than two levels converged: no extrapolation".into());

@@ -5,7 +5,8 @@
 //!
 //! A `v` of 0 means "the generated mesh's own v̄ + 0.02" (the flat-top test's case);
 //! `VERBOSE=1` prints every iteration; `REFINE=s` relaxes the uniformly refined mesh
-//! (`mesh::CompositeSpec::uniformly_refined(s)`, one level of `mesh_convergence --uniform`).
+//! (`mesh::CompositeSpec::uniformly_refined(s)`, one level of `mesh_convergence --uniform`);
+//! `FROM=s0` starts it from the relaxed level s0 (`minimize::relax_composite_from`).
 
 use minimize::{relax_composite, Progress, Protocol};
 
@@ -40,6 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     // REFINE=s: the whole size field scaled by 1/s (`CompositeSpec::uniformly_refined`, one level
     // of the `mesh_convergence` example's `--uniform` ladder).
+    let base = spec.clone();
     if let Some(s) = std::env::var("REFINE").ok().and_then(|s| s.parse().ok()) {
         spec = spec.uniformly_refined(s)?;
     }
@@ -107,7 +109,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Progress::Iteration(..) => {}
     }
     };
-    let r = relax_composite(&protocol, &mut print).and_then(|mut r| {
+    // FROM=s0: relax level s0 of the same ladder first (1: the unrefined mesh) and start this
+    // mesh from its state (`minimize::relax_composite_from`, mesh continuation); FINE_Y0 is then
+    // the fine run's initial Young modulus.
+    let from = std::env::var("FROM")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok());
+    let relaxed = match from {
+        Some(s0) => {
+            let mut coarse = protocol.clone();
+            coarse.spec = if s0 == 1.0 {
+                base.clone()
+            } else {
+                base.uniformly_refined(s0)?
+            };
+            let mut fine = protocol.clone();
+            if let Some(y) = std::env::var("FINE_Y0").ok().and_then(|s| s.parse().ok()) {
+                fine.initial_young_modulus = y;
+            }
+            relax_composite(&coarse, &mut print).and_then(|c| {
+                println!(
+                    "coarse: facets {} E/8πB {:.8} iterations {} {:.2}s",
+                    c.mesh.surface.n_facets(),
+                    c.report.energy_over_8pi_b,
+                    c.iterations,
+                    c.seconds
+                );
+                minimize::relax_composite_from(&fine, &c, &mut print)
+            })
+        }
+        None => relax_composite(&protocol, &mut print),
+    };
+    let r = relaxed.and_then(|mut r| {
         let t = get(6, 0.0).unwrap_or(0.0);
         if t > 0.0 {
             let e = r.report.energy_over_8pi_b;

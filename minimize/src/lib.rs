@@ -71,8 +71,8 @@ pub use jiggle::{JiggleReport, SplitMix64};
 pub use pattern::SymmetricPattern;
 pub use problem::{Constraint, Problem, StepFrames, Term};
 pub use protocol::{
-    relax_composite, BranchTension, Polish, Progress, Protocol, Relaxation, Stage, StageRecord,
-    Start,
+    relax_composite, relax_composite_from, BranchTension, Polish, Progress, Protocol, Relaxation,
+    Stage, StageRecord, Start,
 };
 pub use richardson::{richardson, Richardson};
 pub use solver::{

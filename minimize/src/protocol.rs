@@ -31,6 +31,7 @@
 use std::time::Instant;
 
 use mesh::{CompositeMesh, CompositeSpec};
+use nalgebra::Vector3;
 
 use crate::error::MinimizeError;
 use crate::solver::{FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, Settings};
@@ -301,6 +302,9 @@ pub struct Relaxation {
     /// to the observer; [`Self::stages`] and [`Self::iterations`] are the second attempt's).
     /// `None` if the first attempt succeeded.
     pub exact_fallback: Option<String>,
+    /// Why a run of [`relax_composite_from`] left the carried coarse state and ran the protocol
+    /// from its own start instead (the error of the continued run); `None` otherwise.
+    pub continuation_fallback: Option<String>,
     /// The run's workspace (factorisation, scatter maps) while it is kept; dropped
     /// before the full-space check so the two factorisations never coexist (peak
     /// memory), and rebuilt by [`Relaxation::stiffen`] if needed (every run starts
@@ -313,6 +317,9 @@ pub struct Relaxation {
 pub struct Polish {
     /// E/(8πB) of the mirror-reduced state (a full-space saddle).
     pub mirrored_energy_over_8pi_b: f64,
+    /// Its coordinates: the start of the polish, and what [`relax_composite_from`] carries to a
+    /// finer mesh in the mirror-symmetric step mode (the polished state is not symmetric).
+    pub mirrored_state: Vec<f64>,
     /// Its lowest eigenvalues: in the mirror-symmetric subspace (positive: a minimum there)
     /// and in the full space (negative: the saddle).
     pub mirrored_lowest_eigenvalues: (Option<f64>, f64),
@@ -582,7 +589,124 @@ pub fn relax_composite(
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
-    let mut best = match relax_on(protocol, mesh.clone(), observer) {
+    relax_mesh(protocol, mesh, None, start, observer)
+}
+
+/// Runs [`Protocol`] on its mesh from the relaxed state of another resolution of the same
+/// vesicle (mesh continuation), instead of from [`Protocol::start`].
+///
+/// The coarse state is carried onto the new mesh by central projection of the generated
+/// (flat-top) meshes onto each other and barycentric interpolation
+/// ([`mesh::transfer::transfer_state`]), made exactly mirror symmetric (the average over the
+/// mirror images, for the mirror-reduced [`StepMode::NormalFluidMirrored`]; the coarse
+/// mirror-symmetric state is used where the coarse run was polished), and the protocol runs
+/// from there: a volume stage at the target v̄ at the coarse relaxation's Young modulus
+/// (capped at the protocol's target; [`Protocol::initial_young_modulus`] is not used), the
+/// stiffness ramp if the target is stiffer, the final run, the full-space check and polish.
+/// The far-from-equilibrium first stage of a fine mesh (the shape relaxing from the two-cap
+/// start at its finest resolution) and the stiffness ramp are replaced by the coarse mesh's.
+/// If the continued run fails, the protocol runs again from its own start
+/// ([`Relaxation::continuation_fallback`] says why).
+///
+/// Measured (t/R = 10⁻⁴, `CompositeSpec` target 2500 refined by s = 2): α = 1, φs = 0.08,
+/// v̄ = 0.985 (27456 facets) in 52 iterations and 9 s after the 5 s coarse run, against 2345
+/// iterations and 548 s from the two-cap start (a mirror-symmetric saddle whose polish crept for
+/// 2000 iterations); α = 3.5, φs = 0.02, v̄ = 0.985 (48792 facets) in 332 iterations and 207 s
+/// with the stiffness ramp from 10⁴, against 1185 and 585 s.
+///
+/// The coarse relaxation must be of the same outline and solid fraction (the two generated
+/// meshes then triangulate the same flat-top sphere); an error otherwise.
+///
+/// ```no_run
+/// use minimize::{relax_composite, relax_composite_from, Protocol};
+/// let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
+/// let coarse = relax_composite(&Protocol::new(spec.clone(), 1e-3, 0.4, 0.99), &mut |_| {}).unwrap();
+/// let fine = Protocol::new(spec.uniformly_refined(2.0).unwrap(), 1e-3, 0.4, 0.99);
+/// let r = relax_composite_from(&fine, &coarse, &mut |_| {}).unwrap();
+/// assert!(r.outcome.state.step < 1e-9);
+/// ```
+pub fn relax_composite_from(
+    protocol: &Protocol,
+    coarse: &Relaxation,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<Relaxation, MinimizeError> {
+    protocol.validate()?;
+    let (a, b) = (&protocol.spec, &coarse.mesh.spec);
+    if a.alpha != b.alpha || a.phi_s != b.phi_s {
+        return Err(MinimizeError::InvalidInput {
+            field: "coarse relaxation",
+            value: format!(
+                "alpha = {}, phi_s = {} (the protocol's: alpha = {}, phi_s = {})",
+                b.alpha, b.phi_s, a.alpha, a.phi_s
+            ),
+            expected: "a relaxation of the same outline and solid fraction",
+        });
+    }
+    let start = Instant::now();
+    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
+        reason: e.to_string(),
+    })?;
+    // The mirror-symmetric state where the fine run is mirror-reduced: a polished coarse state
+    // breaks the symmetry, and its average over the mirror images is no relaxed shape (measured:
+    // α = 1.4, φs = 0.08, v̄ = 0.99, 3648 → 7464 facets, t/R = 1e-3: first iterate at E/8πB 1.34
+    // from the polished state's average, against a minimum of 1.043).
+    let mirrored = protocol.step_mode == StepMode::NormalFluidMirrored;
+    let coarse_x = match &coarse.polish {
+        Some(p) if mirrored => &p.mirrored_state,
+        _ => &coarse.outcome.state.x,
+    };
+    let relaxed: Vec<Vector3<f64>> = coarse_x
+        .chunks_exact(3)
+        .map(|c| Vector3::new(c[0], c[1], c[2]))
+        .collect();
+    let mesh_error = |e: mesh::MeshError| MinimizeError::Mesh {
+        reason: e.to_string(),
+    };
+    let mut positions = mesh::transfer::transfer(
+        &coarse.mesh.surface,
+        &relaxed,
+        mesh.surface.positions(),
+        mesh::transfer::Interpolation::Phong,
+    )
+    .map_err(mesh_error)?;
+    if mirrored {
+        crate::vesicle::MirrorSymmetry::detect(mesh.surface.positions(), MIRROR_TOLERANCE)?
+            .symmetrize(&mut positions);
+    }
+    // The coarse state is relaxed at its Young modulus: start there (capped at the target), not
+    // at the soft start of a fresh run, whose volume stage would first unbend the solid.
+    let continued = Protocol {
+        initial_young_modulus: coarse.young_modulus,
+        ..protocol.clone()
+    };
+    match relax_mesh(&continued, mesh.clone(), Some(&positions), start, observer) {
+        Err(e)
+            if !matches!(
+                e,
+                MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
+            ) =>
+        {
+            let mut fresh = relax_mesh(protocol, mesh, None, start, observer)?;
+            fresh.continuation_fallback = Some(e.to_string());
+            Ok(fresh)
+        }
+        result => result,
+    }
+}
+
+/// Distance within which generated vertices are each other's mirror images.
+const MIRROR_TOLERANCE: f64 = 1e-9;
+
+/// [`relax_composite`] on a generated mesh, from `positions` if given (else
+/// [`Protocol::start`]); `start` is when the caller began (the reported wall time).
+fn relax_mesh(
+    protocol: &Protocol,
+    mesh: CompositeMesh,
+    positions: Option<&[Vector3<f64>]>,
+    start: Instant,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<Relaxation, MinimizeError> {
+    let mut best = match relax_on(protocol, mesh.clone(), positions, observer) {
         // The convexified volume stage ends in a slightly different state than the exact one
         // (a nearby minimum of the stage); where the stiffness ramp cannot advance from it
         // (measured: one point of issue 6's grid, α = 3.5, φs = 0.02, v̄ = 0.995, whose ramp then
@@ -600,7 +724,7 @@ pub fn relax_composite(
                 volume_hessian: HessianChoice::Exact,
                 ..protocol.clone()
             };
-            let mut second = relax_on(&exact, mesh, observer)?;
+            let mut second = relax_on(&exact, mesh, positions, observer)?;
             second.exact_fallback = Some(e.to_string());
             second
         }
@@ -614,6 +738,7 @@ pub fn relax_composite(
         let t0 = Instant::now();
         let mut polish = Polish {
             mirrored_energy_over_8pi_b: best.report.energy_over_8pi_b,
+            mirrored_state: best.outcome.state.x.clone(),
             mirrored_lowest_eigenvalues: (best.outcome.lowest_eigenvalue, saddle),
             polished_energy_over_8pi_b: None,
             iterations: 0,
@@ -718,6 +843,7 @@ fn polish_saddle(
 fn relax_on(
     protocol: &Protocol,
     mesh: CompositeMesh,
+    positions: Option<&[Vector3<f64>]>,
     observer: &mut dyn FnMut(Progress),
 ) -> Result<Relaxation, MinimizeError> {
     let start = Instant::now();
@@ -728,9 +854,12 @@ fn relax_on(
         poisson_ratio: protocol.poisson_ratio,
         ..elastic::Parameters::default()
     };
-    let positions = match protocol.start {
-        Start::FlatTop => mesh.surface.positions().to_vec(),
-        Start::TwoCaps => crate::embedding::two_cap_embedding(&mesh, protocol.reduced_volume),
+    let positions = match (positions, protocol.start) {
+        (Some(p), _) => p.to_vec(),
+        (None, Start::FlatTop) => mesh.surface.positions().to_vec(),
+        (None, Start::TwoCaps) => {
+            crate::embedding::two_cap_embedding(&mesh, protocol.reduced_volume)
+        }
     };
     let mut surface = mesh.surface.clone();
     surface
@@ -782,6 +911,7 @@ fn relax_on(
         iterations,
         seconds: start.elapsed().as_secs_f64(),
         exact_fallback: None,
+        continuation_fallback: None,
         solver: None,
     })
 }

@@ -159,6 +159,31 @@ impl MirrorSymmetry {
         })
     }
 
+    /// Makes `positions` exactly symmetric: each vertex becomes the average of its own
+    /// position and its three images mapped back (x → −x, y → −y, both). Vertices on a mirror
+    /// plane end on it. `positions` must have one entry per vertex of the detected mesh.
+    ///
+    /// ```
+    /// use minimize::vesicle::MirrorSymmetry;
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.0, 0.08, 300)).unwrap();
+    /// let m = MirrorSymmetry::detect(c.surface.positions(), 1e-9).unwrap();
+    /// // A tilted copy is not symmetric; its symmetrisation is.
+    /// let mut p: Vec<_> = c.surface.positions().iter().map(|q| q + nalgebra::Vector3::new(0.01 * q.z, 0.0, 0.0)).collect();
+    /// m.symmetrize(&mut p);
+    /// assert!(MirrorSymmetry::detect(&p, 1e-12).is_ok());
+    /// ```
+    pub fn symmetrize(&self, positions: &mut [Vector3<f64>]) {
+        let old = positions.to_vec();
+        for (v, p) in positions.iter_mut().enumerate() {
+            let [a, b, c] = self.images[v].map(|i| old[i as usize]);
+            *p = 0.25
+                * (old[v]
+                    + Vector3::new(-a.x, a.y, a.z)
+                    + Vector3::new(b.x, -b.y, b.z)
+                    + Vector3::new(-c.x, -c.y, c.z));
+        }
+    }
+
     /// Number of orbits (reduced vertices).
     pub fn representatives(&self) -> usize {
         self.owner

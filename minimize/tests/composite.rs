@@ -246,3 +246,56 @@ fn a_failed_convexified_first_attempt_runs_again_with_the_exact_volume_stage() {
     .unwrap();
     assert!(plain.exact_fallback.is_none());
 }
+
+#[test]
+fn a_refined_mesh_starts_from_the_relaxed_coarse_state() {
+    // Mesh continuation (`relax_composite_from`): the coarse minimum carried onto the uniformly
+    // refined mesh of the same vesicle starts the fine run near its minimum, at the coarse run's
+    // stiffness. Measured (3648 → 7464 facets, t/R = 1e-3): volume stage 28 iterations instead of
+    // 70 from the two-cap start, 91 in all (with a 60-iteration full-space polish) instead of 148,
+    // and the same polished minimum to 2·10⁻⁵ (1.043462 against 1.043476).
+    let spec = mesh::CompositeSpec::new(1.4, 0.08, 300);
+    let (t, v) = (1e-3, 0.99);
+    let coarse = relax_composite(&Protocol::new(spec.clone(), t, 0.4, v), &mut |_| {}).unwrap();
+    let fine_protocol = Protocol::new(spec.uniformly_refined(2f64.sqrt()).unwrap(), t, 0.4, v);
+    let direct = relax_composite(&fine_protocol, &mut |_| {}).unwrap();
+    let from = minimize::relax_composite_from(&fine_protocol, &coarse, &mut |_| {}).unwrap();
+    assert!(from.continuation_fallback.is_none());
+    assert_eq!(from.mesh.surface.n_facets(), direct.mesh.surface.n_facets());
+    assert!(from.mesh.surface.n_facets() > coarse.mesh.surface.n_facets());
+    assert_converged_minimum(&from, 0.08, 0.25, "from the coarse state");
+    assert!((from.report.reduced_volume - v).abs() < 1e-9);
+    let (ef, ed) = (
+        from.report.energy_over_8pi_b,
+        direct.report.energy_over_8pi_b,
+    );
+    assert!(
+        (ef - ed).abs() < 1e-4 * ed,
+        "fine minimum {ef} from the coarse state, {ed} directly"
+    );
+    // No stiffness ramp: the volume stage runs at the coarse run's (and the target's) Y.
+    assert!(from
+        .stages
+        .iter()
+        .all(|s| !matches!(s.stage, minimize::Stage::YoungModulus(_))));
+    let (sf, sd) = (from.stages[0].iterations, direct.stages[0].iterations);
+    assert!(
+        2 * sf < sd,
+        "volume stage: {sf} iterations from the coarse state, {sd} directly"
+    );
+    assert!(from.iterations < direct.iterations);
+
+    // Another outline is not a coarse state of this vesicle.
+    let other = Protocol::new(mesh::CompositeSpec::new(2.1, 0.08, 300), t, 0.4, v);
+    let e = minimize::relax_composite_from(&other, &coarse, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            minimize::MinimizeError::InvalidInput {
+                field: "coarse relaxation",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}

@@ -31,7 +31,8 @@ pub struct MeshSection {
     pub facets: Option<usize>,
     /// Uniform refinement factors s of extra levels for a Richardson error estimate (one or two,
     /// each in (1, 5], increasing; composite vesicles only): every edge target of the mesh divided
-    /// by s ([`mesh::CompositeSpec::uniformly_refined`]).
+    /// by s ([`mesh::CompositeSpec::uniformly_refined`]), each level started from the relaxed
+    /// state of the level before ([`minimize::relax_composite_from`]).
     pub refinements: Option<Vec<f64>>,
 }
 
@@ -216,23 +217,35 @@ impl VesicleInputs<'_> {
             let h0 = spec
                 .resolved_outline_edge()
                 .map_err(|e| XtaskError::Compute(format!("vesicle mesh: {e}")))?;
-            let relax = |spec: mesh::CompositeSpec, label: &str| {
+            // A refined level starts from the relaxed state of the level before (mesh
+            // continuation: the same branch of minima on every level, and no far-from-equilibrium
+            // first stage on the finest meshes).
+            let relax = |spec: mesh::CompositeSpec,
+                         coarse: Option<&minimize::Relaxation>,
+                         label: &str| {
                 let t0 = Instant::now();
                 let protocol = Protocol::new(spec, t, nu, v);
-                let r = relax_composite(&protocol, &mut |p| {
+                let mut observer = |p: Progress| {
                     if let Progress::Stage(s) = p {
                         eprintln!(
                             "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
                             s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
                         );
                     }
-                })
-                .map_err(|e| {
-                    XtaskError::Compute(format!("vesicle minimisation{label}: {e}"))
-                })?;
+                };
+                let r = match coarse {
+                    Some(c) => minimize::relax_composite_from(&protocol, c, &mut observer),
+                    None => relax_composite(&protocol, &mut observer),
+                }
+                .map_err(|e| XtaskError::Compute(format!("vesicle minimisation{label}: {e}")))?;
                 if let Some(why) = &r.exact_fallback {
                     eprintln!(
                         "[vesicle{label}] ran again with the exact volume-stage Hessian after: {why}"
+                    );
+                }
+                if let Some(why) = &r.continuation_fallback {
+                    eprintln!(
+                        "[vesicle{label}] relaxed from its own start after the continuation from the coarser level failed: {why}"
                     );
                 }
                 Ok::<_, XtaskError>((r, t0.elapsed().as_secs_f64()))
@@ -245,17 +258,21 @@ impl VesicleInputs<'_> {
                 lowest_eigenvalue: r.full_space_lowest_eigenvalue,
                 seconds,
             };
-            let (r, seconds) = relax(spec.clone(), "")?;
+            let (r, seconds) = relax(spec.clone(), None, "")?;
             if !refinements.is_empty() {
                 levels.push(level(&r, 1.0, seconds));
             }
+            let mut last: Option<minimize::Relaxation> = None;
             for &s in &refinements {
                 let fine = spec
                     .uniformly_refined(s)
                     .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
-                let (rf, seconds) = relax(fine, &format!(" (refined mesh s = {s})"))?;
+                let coarse = last.as_ref().unwrap_or(&r);
+                let (rf, seconds) = relax(fine, Some(coarse), &format!(" (refined mesh s = {s})"))?;
                 levels.push(level(&rf, s, seconds));
+                last = Some(rf);
             }
+            drop(last);
             let x = r.outcome.state.x.clone();
             let fallback = r.exact_fallback.clone();
             (
