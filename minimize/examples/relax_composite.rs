@@ -178,6 +178,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(why) = &r.exact_fallback {
         println!("ran again with the exact volume-stage Hessian after: {why}");
     }
+    if let Some(why) = &r.continuation_fallback {
+        println!("relaxed from the two-cap start after the continuation failed: {why}");
+    }
+    if let Some(p) = &r.polish {
+        println!(
+            "full-space polish of the mirror-symmetric state (E/8πB {:.8}, lowest eigenvalues {:?}): {} iterations, {:.2}s, {}",
+            p.mirrored_energy_over_8pi_b,
+            p.mirrored_lowest_eigenvalues,
+            p.iterations,
+            p.seconds,
+            match (&p.rejected, p.polished_energy_over_8pi_b) {
+                (Some(why), _) => format!("not kept: {why}"),
+                (None, Some(e)) => format!("kept at E/8πB {e:.8}{}", if p.half_turn { " (half-turn subspace)" } else { "" }),
+                (None, None) => "no result".to_string(),
+            }
+        );
+    }
     if verbose {
         quality(&r.mesh.surface, &r.outcome.state.x);
     }
