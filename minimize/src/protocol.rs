@@ -589,7 +589,7 @@ pub fn relax_composite(
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
-    relax_mesh(protocol, mesh, None, start, observer)
+    relax_mesh(protocol, mesh, None, None, start, observer)
 }
 
 /// Runs [`Protocol`] on its mesh from the relaxed state of another resolution of the same
@@ -602,7 +602,9 @@ pub fn relax_composite(
 /// mirror-symmetric state is used where the coarse run was polished), and the protocol runs
 /// from there: a volume stage at the target v̄ at the coarse relaxation's Young modulus
 /// (capped at the protocol's target; [`Protocol::initial_young_modulus`] is not used), the
-/// stiffness ramp if the target is stiffer, the final run, the full-space check and polish.
+/// stiffness ramp if the target is stiffer, the final run, the full-space check and polish
+/// (which, where the coarse state was itself polished in the half-turn subspace, first starts
+/// from that polished minimum carried over, so that the fine minimum stays on its branch).
 /// The far-from-equilibrium first stage of a fine mesh (the shape relaxing from the two-cap
 /// start at its finest resolution) and the stiffness ramp are replaced by the coarse mesh's.
 /// If the continued run fails, the protocol runs again from its own start
@@ -669,9 +671,41 @@ pub fn relax_composite_from(
         mesh::transfer::Interpolation::Phong,
     )
     .map_err(mesh_error)?;
+    // Where the coarse mirror-symmetric state was polished to a lower full-space minimum, the
+    // fine run's polish starts from that minimum carried over (half-turn symmetric, like the
+    // polished state), so that the fine minimum is on the coarse one's branch.
+    let mut carried_polish = None;
     if mirrored {
-        crate::vesicle::MirrorSymmetry::detect(mesh.surface.positions(), MIRROR_TOLERANCE)?
-            .symmetrize(&mut positions);
+        let symmetry =
+            crate::vesicle::MirrorSymmetry::detect(mesh.surface.positions(), MIRROR_TOLERANCE)?;
+        symmetry.symmetrize(&mut positions);
+        let polished_half_turn = coarse
+            .polish
+            .as_ref()
+            .is_some_and(|p| p.rejected.is_none() && p.half_turn);
+        if polished_half_turn {
+            let polished: Vec<Vector3<f64>> = coarse
+                .outcome
+                .state
+                .x
+                .chunks_exact(3)
+                .map(|c| Vector3::new(c[0], c[1], c[2]))
+                .collect();
+            let mut carried = mesh::transfer::transfer(
+                &coarse.mesh.surface,
+                &polished,
+                mesh.surface.positions(),
+                mesh::transfer::Interpolation::Phong,
+            )
+            .map_err(mesh_error)?;
+            symmetry.symmetrize_half_turn(&mut carried);
+            carried_polish = Some(
+                carried
+                    .iter()
+                    .flat_map(|v| [v.x, v.y, v.z])
+                    .collect::<Vec<f64>>(),
+            );
+        }
     }
     // The coarse state is relaxed at its Young modulus: start there (capped at the target), not
     // at the soft start of a fresh run, whose volume stage would first unbend the solid.
@@ -679,14 +713,21 @@ pub fn relax_composite_from(
         initial_young_modulus: coarse.young_modulus,
         ..protocol.clone()
     };
-    match relax_mesh(&continued, mesh.clone(), Some(&positions), start, observer) {
+    match relax_mesh(
+        &continued,
+        mesh.clone(),
+        Some(&positions),
+        carried_polish.as_deref(),
+        start,
+        observer,
+    ) {
         Err(e)
             if !matches!(
                 e,
                 MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
             ) =>
         {
-            let mut fresh = relax_mesh(protocol, mesh, None, start, observer)?;
+            let mut fresh = relax_mesh(protocol, mesh, None, None, start, observer)?;
             fresh.continuation_fallback = Some(e.to_string());
             Ok(fresh)
         }
@@ -703,6 +744,7 @@ fn relax_mesh(
     protocol: &Protocol,
     mesh: CompositeMesh,
     positions: Option<&[Vector3<f64>]>,
+    carried_polish: Option<&[f64]>,
     start: Instant,
     observer: &mut dyn FnMut(Progress),
 ) -> Result<Relaxation, MinimizeError> {
@@ -747,7 +789,7 @@ fn relax_mesh(
             rejected: None,
         };
         let mut iterations = 0;
-        let result = polish_saddle(protocol, &best, observer, &mut iterations);
+        let result = polish_saddle(protocol, &best, carried_polish, observer, &mut iterations);
         polish.iterations = iterations;
         best.iterations += iterations;
         match result {
@@ -787,6 +829,7 @@ fn relax_mesh(
 fn polish_saddle(
     protocol: &Protocol,
     relaxed: &Relaxation,
+    carried: Option<&[f64]>,
     observer: &mut dyn FnMut(Progress),
     iterations: &mut usize,
 ) -> Result<(VesicleProblem, Outcome, Option<f64>, bool), MinimizeError> {
@@ -807,35 +850,73 @@ fn polish_saddle(
     };
     // One problem besides the mirror-reduced one at a time (peak memory): the half-turn problem
     // is dropped before the full-space check, and rebuilt (cheap) if its state is kept.
-    let x = &relaxed.outcome.state.x;
-    // A mesh without the half turn goes to the full space directly.
-    let result = relaxed
-        .problem
-        .half_turn_space(x)
-        .and_then(|half| run(&half, x, iterations));
-    let mut start = None;
-    if let Ok(outcome) = result {
-        if outcome.state.energy <= relaxed.outcome.state.energy {
-            let s = &outcome.state;
-            let lowest = if protocol.settings.saddle_check {
-                relaxed
-                    .problem
-                    .full_space_lowest_eigenvalue(&s.x, &s.multipliers)?
-            } else {
-                None
-            };
-            if !lowest.is_some_and(|l| l < 0.0) {
-                let half = relaxed.problem.half_turn_space(&s.x)?;
-                return Ok((half, outcome, lowest, true));
+    let full_space_lowest = |s: &crate::State| {
+        if protocol.settings.saddle_check {
+            relaxed
+                .problem
+                .full_space_lowest_eigenvalue(&s.x, &s.multipliers)
+        } else {
+            Ok(None)
+        }
+    };
+    // A polished coarse minimum carried to this mesh (mesh continuation): the half-turn run from
+    // it, if it ends at a full-space minimum below the symmetric state, is a candidate beside
+    // the polish of the symmetric state below; the lower full-space minimum is kept (measured:
+    // on a rugged landscape, α = 1, φs = 0.08, v̄ = 0.995, either can be the lower one).
+    let mut candidate = None;
+    if let Some(c) = carried {
+        let result = relaxed
+            .problem
+            .half_turn_space(c)
+            .and_then(|half| run(&half, c, iterations));
+        if let Ok(outcome) = result {
+            if outcome.state.energy <= relaxed.outcome.state.energy {
+                let lowest = full_space_lowest(&outcome.state)?;
+                if !lowest.is_some_and(|l| l < 0.0) {
+                    candidate = Some((outcome, lowest));
+                }
             }
-            start = Some(outcome.state.x);
         }
     }
-    let x = start.unwrap_or_else(|| x.clone());
-    let full = relaxed.problem.full_space(&x)?;
-    let outcome = run(&full, &x, iterations)?;
-    let lowest = outcome.lowest_eigenvalue;
-    Ok((full, outcome, lowest, false))
+    let standard = (|| {
+        let x = &relaxed.outcome.state.x;
+        // A mesh without the half turn goes to the full space directly.
+        let result = relaxed
+            .problem
+            .half_turn_space(x)
+            .and_then(|half| run(&half, x, iterations));
+        let mut start = None;
+        if let Ok(outcome) = result {
+            if outcome.state.energy <= relaxed.outcome.state.energy {
+                let s = &outcome.state;
+                let lowest = full_space_lowest(s)?;
+                if !lowest.is_some_and(|l| l < 0.0) {
+                    let half = relaxed.problem.half_turn_space(&s.x)?;
+                    return Ok((half, outcome, lowest, true));
+                }
+                start = Some(outcome.state.x);
+            }
+        }
+        let x = start.unwrap_or_else(|| x.clone());
+        let full = relaxed.problem.full_space(&x)?;
+        let outcome = run(&full, &x, iterations)?;
+        let lowest = outcome.lowest_eigenvalue;
+        Ok((full, outcome, lowest, false))
+    })();
+    match (candidate, standard) {
+        (Some((outcome, lowest)), standard) => {
+            let better = standard.as_ref().is_ok_and(|(_, o, l, _)| {
+                o.state.energy < outcome.state.energy && !l.is_some_and(|l| l < 0.0)
+            });
+            if better {
+                standard
+            } else {
+                let half = relaxed.problem.half_turn_space(&outcome.state.x)?;
+                Ok((half, outcome, lowest, true))
+            }
+        }
+        (None, standard) => standard,
+    }
 }
 
 /// One run of the protocol on `mesh` (mirror planes of the symmetric step mode: x = 0

@@ -184,6 +184,30 @@ impl MirrorSymmetry {
         }
     }
 
+    /// Makes `positions` exactly symmetric under the half turn (x, y, z) → (−x, −y, z), the
+    /// subgroup of the two mirrors: each vertex becomes the average of its own position and its
+    /// half-turn image's turned back.
+    ///
+    /// ```
+    /// use minimize::vesicle::MirrorSymmetry;
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.0, 0.08, 300)).unwrap();
+    /// let m = MirrorSymmetry::detect(c.surface.positions(), 1e-9).unwrap();
+    /// let tilt = |q: &nalgebra::Vector3<f64>| q + nalgebra::Vector3::new(0.01 * q.z, 0.002, 0.0);
+    /// let mut p: Vec<_> = c.surface.positions().iter().map(tilt).collect();
+    /// m.symmetrize_half_turn(&mut p);
+    /// // The half turn maps the result onto itself (vertex v onto its image), to rounding.
+    /// let turned = |q: &nalgebra::Vector3<f64>| nalgebra::Vector3::new(-q.x, -q.y, q.z);
+    /// let far = p.iter().map(|q| p.iter().map(|r| (turned(q) - r).norm()).fold(f64::INFINITY, f64::min));
+    /// assert!(far.fold(0.0, f64::max) < 1e-12);
+    /// ```
+    pub fn symmetrize_half_turn(&self, positions: &mut [Vector3<f64>]) {
+        let old = positions.to_vec();
+        for (v, p) in positions.iter_mut().enumerate() {
+            let c = old[self.images[v][2] as usize];
+            *p = 0.5 * (old[v] + Vector3::new(-c.x, -c.y, c.z));
+        }
+    }
+
     /// Number of orbits (reduced vertices).
     pub fn representatives(&self) -> usize {
         self.owner
