@@ -1,4 +1,5 @@
-//! Benchmarks: building the 10⁴-facet composite mesh, and one geometry pass per facet.
+//! Benchmarks: building the 10⁴-facet composite mesh, one geometry pass per facet, and carrying a
+//! state from a composite mesh to its uniformly refined mesh (`mesh::transfer`, mesh continuation).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mesh::{composite_vesicle, geometry, CompositeSpec};
@@ -62,5 +63,45 @@ fn geometry_pass(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, build, build_boundary_layer_1e5, geometry_pass);
+fn transfer_to_refined(c: &mut Criterion) {
+    // The mesh-continuation step of a refinement ladder: the grid mesh of α = 3.5,
+    // φs = 0.02 (target 2500) carried onto its s = 2 refinement, per target vertex.
+    let spec = CompositeSpec::new(3.5, 0.02, 2_500);
+    let coarse = composite_vesicle(&spec).unwrap();
+    let fine = composite_vesicle(&spec.uniformly_refined(2.0).unwrap()).unwrap();
+    eprintln!(
+        "transfer: {} facets onto {} vertices ({} facets)",
+        coarse.surface.n_facets(),
+        fine.surface.n_vertices(),
+        fine.surface.n_facets()
+    );
+    let mut g = c.benchmark_group("transfer_to_refined");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(fine.surface.n_vertices() as u64));
+    for how in [
+        mesh::transfer::Interpolation::Linear,
+        mesh::transfer::Interpolation::Phong,
+    ] {
+        g.bench_function(format!("{how:?}"), |b| {
+            b.iter(|| {
+                mesh::transfer::transfer(
+                    &coarse.surface,
+                    coarse.surface.positions(),
+                    black_box(fine.surface.positions()),
+                    how,
+                )
+                .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    build,
+    build_boundary_layer_1e5,
+    geometry_pass,
+    transfer_to_refined
+);
 criterion_main!(benches);
