@@ -657,23 +657,26 @@ pub fn relax_composite_from(
         Some(p) if mirrored => &p.mirrored_state,
         _ => &coarse.outcome.state.x,
     };
-    let relaxed: Vec<Vector3<f64>> = coarse_x
-        .chunks_exact(3)
-        .map(|c| Vector3::new(c[0], c[1], c[2]))
-        .collect();
-    let mesh_error = |e: mesh::MeshError| MinimizeError::Mesh {
-        reason: e.to_string(),
+    // A coarse state (flat coordinates) carried onto this mesh's generated positions.
+    let carry = |x: &[f64]| {
+        let state: Vec<Vector3<f64>> = x
+            .chunks_exact(3)
+            .map(|c| Vector3::new(c[0], c[1], c[2]))
+            .collect();
+        mesh::transfer::transfer(
+            &coarse.mesh.surface,
+            &state,
+            mesh.surface.positions(),
+            mesh::transfer::Interpolation::Phong,
+        )
+        .map_err(|e| MinimizeError::Mesh {
+            reason: e.to_string(),
+        })
     };
-    let mut positions = mesh::transfer::transfer(
-        &coarse.mesh.surface,
-        &relaxed,
-        mesh.surface.positions(),
-        mesh::transfer::Interpolation::Phong,
-    )
-    .map_err(mesh_error)?;
+    let mut positions = carry(coarse_x)?;
     // Where the coarse mirror-symmetric state was polished to a lower full-space minimum, the
-    // fine run's polish starts from that minimum carried over (half-turn symmetric, like the
-    // polished state), so that the fine minimum is on the coarse one's branch.
+    // fine run's polish also starts from that minimum carried over (half-turn symmetric, like
+    // the polished state) and keeps the lower of the two ([`polish_saddle`]).
     let mut carried_polish = None;
     if mirrored {
         let symmetry =
@@ -684,20 +687,7 @@ pub fn relax_composite_from(
             .as_ref()
             .is_some_and(|p| p.rejected.is_none() && p.half_turn);
         if polished_half_turn {
-            let polished: Vec<Vector3<f64>> = coarse
-                .outcome
-                .state
-                .x
-                .chunks_exact(3)
-                .map(|c| Vector3::new(c[0], c[1], c[2]))
-                .collect();
-            let mut carried = mesh::transfer::transfer(
-                &coarse.mesh.surface,
-                &polished,
-                mesh.surface.positions(),
-                mesh::transfer::Interpolation::Phong,
-            )
-            .map_err(mesh_error)?;
+            let mut carried = carry(&coarse.outcome.state.x)?;
             symmetry.symmetrize_half_turn(&mut carried);
             carried_polish = Some(
                 carried
