@@ -5,9 +5,11 @@
 //! generated positions: the same flat-top sphere, triangulated at two resolutions). Each target
 //! point is projected centrally, along the ray from the source's vertex centroid, onto the
 //! source surface; the facet it lands on and its barycentric coordinates there interpolate the
-//! source's *state* (any per-vertex positions of the source, e.g. relaxed ones). The map is
-//! piecewise linear: an affine function of the source positions is carried exactly, and a
-//! target point on a source vertex gets that vertex's state.
+//! source's *state* (any per-vertex positions of the source, e.g. relaxed ones). The barycentric
+//! map ([`transfer_state`], [`Interpolation::Linear`]) is piecewise linear: an affine function of
+//! the source positions is carried exactly, and a target point on a source vertex gets that
+//! vertex's state. [`Interpolation::Phong`] curves each facet toward the state's vertex tangent
+//! planes, so that a fine mesh carried from a curved coarse state does not inherit its kinks.
 //!
 //! The projection needs a source that is star-shaped about its centroid (every ray from it
 //! crosses the surface once): true of the convex flat-top sphere of SI section 4 and of any

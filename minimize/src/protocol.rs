@@ -596,15 +596,16 @@ pub fn relax_composite(
 /// vesicle (mesh continuation), instead of from [`Protocol::start`].
 ///
 /// The coarse state is carried onto the new mesh by central projection of the generated
-/// (flat-top) meshes onto each other and barycentric interpolation
-/// ([`mesh::transfer::transfer_state`]), made exactly mirror symmetric (the average over the
+/// (flat-top) meshes onto each other and Phong-tessellated interpolation over the coarse facets
+/// ([`mesh::transfer::transfer`] with [`mesh::transfer::Interpolation::Phong`]), made exactly
+/// mirror symmetric (the average over the
 /// mirror images, for the mirror-reduced [`StepMode::NormalFluidMirrored`]; the coarse
 /// mirror-symmetric state is used where the coarse run was polished), and the protocol runs
 /// from there: a volume stage at the target v̄ at the coarse relaxation's Young modulus
 /// (capped at the protocol's target; [`Protocol::initial_young_modulus`] is not used), the
 /// stiffness ramp if the target is stiffer, the final run, the full-space check and polish
-/// (which, where the coarse state was itself polished in the half-turn subspace, first starts
-/// from that polished minimum carried over, so that the fine minimum stays on its branch).
+/// (which, where the coarse state was itself polished in the half-turn subspace, also starts
+/// from that polished minimum carried over and keeps the lower full-space minimum).
 /// The far-from-equilibrium first stage of a fine mesh (the shape relaxing from the two-cap
 /// start at its finest resolution) and the stiffness ramp are replaced by the coarse mesh's.
 /// If the continued run fails, the protocol runs again from its own start
@@ -613,8 +614,9 @@ pub fn relax_composite(
 /// Measured (t/R = 10⁻⁴, `CompositeSpec` target 2500 refined by s = 2): α = 1, φs = 0.08,
 /// v̄ = 0.985 (27456 facets) in 52 iterations and 9 s after the 5 s coarse run, against 2345
 /// iterations and 548 s from the two-cap start (a mirror-symmetric saddle whose polish crept for
-/// 2000 iterations); α = 3.5, φs = 0.02, v̄ = 0.985 (48792 facets) in 332 iterations and 207 s
-/// with the stiffness ramp from 10⁴, against 1185 and 585 s.
+/// 2000 iterations); α = 3.5, φs = 0.02, v̄ = 0.985 (48792 facets) in 60 iterations and 51 s
+/// after the 28 s coarse run, against 1185 and 585 s (332 and 207 s when the continued run
+/// started at Y = 10⁴ and ramped the stiffness again).
 ///
 /// The coarse relaxation must be of the same outline and solid fraction (the two generated
 /// meshes then triangulate the same flat-top sphere); an error otherwise.
