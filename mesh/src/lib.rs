@@ -27,7 +27,7 @@
 //!   Units: R = 1 with 4πR² the discrete total area.
 //! - [`outline`]: [`Outline`] (eq M1: `radius`, `area` exact, `perimeter`, `inner_radius`,
 //!   `outer_radius`, `shape_class`), `a_from_alpha`, `alpha_from_a`, [`ShapeClass`].
-//! - [`io`]: `write_vtk`, `write_ply` (per-vertex / per-facet [`io::Field`]s), `read_ply`,
+//! - [`io`]: `write_vtk`, `write_vtu` (VTK XML), `write_ply` (per-vertex / per-facet [`io::Field`]s), `read_ply`,
 //!   `read_obj`, `write_fe` (Surface Evolver datafile; [`io::FeOptions`] carries extra header
 //!   text such as quantity declarations and per-facet method instance names).
 //! - [`transfer`]: `transfer_state(source, source_state, target_points)` carries a state of one

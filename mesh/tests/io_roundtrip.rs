@@ -1,7 +1,7 @@
 //! Mesh I/O: PLY round trip, OBJ and VTK, and a Surface Evolver datafile that `evolver-nox-d`
 //! loads with the same facet count, area, volume and bending energy.
 
-use mesh::io::{read_obj, read_ply, write_fe, write_ply, write_vtk, FeOptions, Field};
+use mesh::io::{read_obj, read_ply, write_fe, write_ply, write_vtk, write_vtu, FeOptions, Field};
 use mesh::{composite_vesicle, geometry, icosphere, CompositeSpec, Surface};
 use std::path::PathBuf;
 use std::process::Command;
@@ -103,6 +103,97 @@ fn vtk_has_points_polygons_and_fields() {
         &[],
     );
     assert!(matches!(bad, Err(mesh::MeshError::LengthMismatch { .. })));
+}
+
+/// The numbers inside the `DataArray` whose opening tag contains `key`.
+fn data_array(text: &str, key: &str) -> Vec<f64> {
+    let start = text
+        .find(key)
+        .unwrap_or_else(|| panic!("no DataArray with {key}"));
+    let body = &text[start..];
+    let open = body.find('>').unwrap() + 1;
+    let close = body.find("</DataArray>").unwrap();
+    body[open..close]
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn vtu_carries_points_triangles_and_fields_exactly() {
+    let m = composite();
+    let s = &m.surface;
+    let h = s.mean_curvature_cotangent();
+    let areas = s.facet_areas();
+    let mut buf = Vec::new();
+    write_vtu(
+        &mut buf,
+        s,
+        &[Field {
+            name: "H",
+            values: &h,
+        }],
+        &[Field {
+            name: "area",
+            values: &areas,
+        }],
+    )
+    .unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    assert!(text.starts_with("<?xml") && text.trim_end().ends_with("</VTKFile>"));
+    assert_eq!(
+        text.matches("<DataArray").count(),
+        text.matches("</DataArray>").count()
+    );
+    assert!(text.contains(&format!(
+        r#"<Piece NumberOfPoints="{}" NumberOfCells="{}">"#,
+        s.n_vertices(),
+        s.n_facets()
+    )));
+    // Positions and values to the last bit (17 significant digits), connectivity, offsets, types.
+    let p = data_array(&text, r#"NumberOfComponents="3""#);
+    let expected: Vec<f64> = s.positions().iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+    assert_eq!(p, expected);
+    assert_eq!(data_array(&text, r#"Name="H""#), h);
+    assert_eq!(data_array(&text, r#"Name="area""#), areas);
+    let conn = data_array(&text, r#"Name="connectivity""#);
+    let tri: Vec<f64> = s.triangles().iter().flatten().map(|&v| v as f64).collect();
+    assert_eq!(conn, tri);
+    let offsets = data_array(&text, r#"Name="offsets""#);
+    assert_eq!(offsets.len(), s.n_facets());
+    assert_eq!(offsets.last().copied(), Some(3.0 * s.n_facets() as f64));
+    assert!(data_array(&text, r#"Name="types""#)
+        .iter()
+        .all(|&t| t == 5.0));
+    let regions = data_array(&text, r#"Name="region""#);
+    assert_eq!(
+        regions.iter().filter(|&&r| r == 1.0).count(),
+        s.regions()
+            .iter()
+            .filter(|&&r| r == mesh::Region::Solid)
+            .count()
+    );
+    // Bad input: a short field, a name with markup.
+    let short = write_vtu(
+        Vec::new(),
+        s,
+        &[Field {
+            name: "H",
+            values: &h[1..],
+        }],
+        &[],
+    );
+    assert!(matches!(short, Err(mesh::MeshError::LengthMismatch { .. })));
+    let markup = write_vtu(
+        Vec::new(),
+        s,
+        &[Field {
+            name: "a<b",
+            values: &h,
+        }],
+        &[],
+    );
+    assert!(matches!(markup, Err(mesh::MeshError::Parse { .. })));
 }
 
 fn evolver() -> Option<PathBuf> {

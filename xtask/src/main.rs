@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
 
 const USAGE: &str = "usage:
-  cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.ply]
+  cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.vtu|FILE.ply]
   cargo xtask reproduce-figures [--out DIR] [--only fig1c,...] [--full] [--retry-failed]
   cargo xtask work-precision [--out DIR]
   cargo xtask compare-evolver [--out DIR]

@@ -298,6 +298,16 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
     let vtk = std::fs::read_to_string(&mesh_out).unwrap();
     assert!(vtk.starts_with("# vtk DataFile") && vtk.contains("mean_curvature"));
     std::fs::remove_file(&mesh_out).unwrap();
+    // The issue's `--mesh-out FILE.vtu`: the same mesh as VTK XML.
+    let vtu_out = mesh_out.with_extension("vtu");
+    scene_json_with(
+        "fluid-vesicle-prolate.toml",
+        &["--mesh-out".as_ref(), vtu_out.as_os_str()],
+    );
+    let vtu = std::fs::read_to_string(&vtu_out).unwrap();
+    assert!(vtu.starts_with("<?xml") && vtu.contains(r#"type="UnstructuredGrid""#));
+    assert!(vtu.contains(r#"Name="mean_curvature""#) && vtu.contains(r#"Name="angle_deficit""#));
+    std::fs::remove_file(&vtu_out).unwrap();
 }
 
 /// `[mesh] refinements`: the base mesh and a uniformly refined one (s = 1.5, about 2.25 times the facets), and the

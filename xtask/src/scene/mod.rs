@@ -120,7 +120,7 @@ pub fn parse(text: &str, file: &str, dir: PathBuf) -> Result<LoadedScene, XtaskE
     })
 }
 
-/// Runs every stage the scene asks for, writing the relaxed vesicle mesh to `mesh_out` (`.vtk` or `.ply`) if
+/// Runs every stage the scene asks for, writing the relaxed vesicle mesh to `mesh_out` (`.vtk`, `.vtu` or `.ply`) if
 /// given. All inputs are validated before anything is computed.
 pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOutput, XtaskError> {
     let ctx = Ctx { file: &loaded.file };

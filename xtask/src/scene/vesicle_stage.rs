@@ -195,11 +195,11 @@ impl VesicleInputs<'_> {
         )?;
         if let Some(p) = self.mesh_out {
             let ext = p.extension().and_then(|x| x.to_str()).unwrap_or("");
-            if !matches!(ext, "vtk" | "ply") {
+            if !matches!(ext, "vtk" | "vtu" | "ply") {
                 return Err(ctx.invalid(
                     "--mesh-out",
                     p.display(),
-                    "the relaxed mesh is written as legacy VTK (`.vtk`, opens in ParaView) or PLY (`.ply`)",
+                    "the relaxed mesh is written as legacy VTK (`.vtk`), VTK XML (`.vtu`; both open in ParaView) or PLY (`.ply`)",
                 ));
             }
         }
@@ -394,10 +394,10 @@ fn write_mesh(path: &Path, surface: &mesh::Surface, x: &[f64]) -> Result<(), Xta
         values: &solid,
     }];
     let mut buf = Vec::new();
-    let res = if path.extension().is_some_and(|e| e == "ply") {
-        mesh::io::write_ply(&mut buf, &s, &point, &cell)
-    } else {
-        mesh::io::write_vtk(&mut buf, &s, &point, &cell)
+    let res = match path.extension().and_then(|e| e.to_str()) {
+        Some("ply") => mesh::io::write_ply(&mut buf, &s, &point, &cell),
+        Some("vtu") => mesh::io::write_vtu(&mut buf, &s, &point, &cell),
+        _ => mesh::io::write_vtk(&mut buf, &s, &point, &cell),
     };
     res.map_err(|e| io(e.to_string()))?;
     crate::output::write_atomic(path, &buf)
