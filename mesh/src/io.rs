@@ -153,26 +153,28 @@ pub fn write_vtu<W: Write>(
         writeln!(w, "</DataArray>")?;
         Ok(())
     };
-    writeln!(w, r#"<PointData Scalars="vertex_class">"#)?;
-    ints(
-        &mut w,
-        "vertex_class",
-        &mut surface.vertex_classes().iter().map(|c| i64::from(c.code())),
-    )?;
-    for f in point_fields {
-        doubles(&mut w, f)?;
+    // PointData and CellData: the mesh's own labels, then the caller's fields.
+    let vertex_classes: Vec<i64> = surface
+        .vertex_classes()
+        .iter()
+        .map(|c| i64::from(c.code()))
+        .collect();
+    let regions: Vec<i64> = surface
+        .regions()
+        .iter()
+        .map(|r| i64::from(r.code()))
+        .collect();
+    for (tag, label, codes, fields) in [
+        ("PointData", "vertex_class", &vertex_classes, point_fields),
+        ("CellData", "region", &regions, cell_fields),
+    ] {
+        writeln!(w, r#"<{tag} Scalars="{label}">"#)?;
+        ints(&mut w, label, &mut codes.iter().copied())?;
+        for f in fields {
+            doubles(&mut w, f)?;
+        }
+        writeln!(w, "</{tag}>")?;
     }
-    writeln!(w, "</PointData>")?;
-    writeln!(w, r#"<CellData Scalars="region">"#)?;
-    ints(
-        &mut w,
-        "region",
-        &mut surface.regions().iter().map(|r| i64::from(r.code())),
-    )?;
-    for f in cell_fields {
-        doubles(&mut w, f)?;
-    }
-    writeln!(w, "</CellData>")?;
     writeln!(w, "<Points>")?;
     writeln!(
         w,
