@@ -1,7 +1,4 @@
-//! The library behind `cargo xtask` (the binary in `main.rs` parses the command line and calls into it).
-//!
-//! It is a library so that `fuzz/` can link the scene parser: `fuzz/fuzz_targets/scene_parser.rs` feeds
-//! arbitrary text to [`scene::parse`].
+#![doc = include_str!("../README.md")]
 
 pub mod error;
 pub mod evolver_relax;
