@@ -67,19 +67,37 @@ impl LeverRule {
     /// assert!((phi - 0.12).abs() < 0.01); // SI section 2 example at 34 °C
     /// ```
     pub fn solid_area_fraction(&self, overall: f64, fluid: f64) -> f64 {
-        if fluid >= overall {
+        self.solid_area_fraction_of_depletion(overall, overall - fluid)
+    }
+
+    /// Eq S1 written with the fluid's depletion δ = z_A − x_A (≥ 0 inside the two-phase region):
+    /// φs = cδ / (cδ + (y − z)), and 0 for δ ≤ 0. A caller that knows δ directly (a straight
+    /// liquidus: δ = (T_liq − T)/S_liq) avoids the rounding of forming x_A first.
+    ///
+    /// ```
+    /// let lever = phase::LeverRule::default();
+    /// assert_eq!(lever.solid_area_fraction_of_depletion(0.517, 0.517 - 0.432),
+    ///            lever.solid_area_fraction(0.517, 0.432));
+    /// ```
+    pub fn solid_area_fraction_of_depletion(&self, overall: f64, depletion: f64) -> f64 {
+        if depletion <= 0.0 {
             return 0.0;
         }
-        let c = self.molar_area_ratio;
-        let a = c * (overall - fluid);
+        let a = self.molar_area_ratio * depletion;
         a / (a + (self.solidus_mole_fraction - overall))
     }
 
     /// ∂φs/∂x_A at fixed z: −c(y − z) / (c(z − x) + (y − z))², finite as x → z, where it tends to −c/(y − z).
     pub fn d_solid_area_fraction_d_fluid(&self, overall: f64, fluid: f64) -> f64 {
+        self.d_solid_area_fraction_d_fluid_of_depletion(overall, overall - fluid)
+    }
+
+    /// ∂φs/∂x_A at fixed z as a function of the depletion δ = z − x: −c(y − z) / (cδ + (y − z))²
+    /// (δ < 0 is taken as 0, the one-sided value at the liquidus).
+    pub fn d_solid_area_fraction_d_fluid_of_depletion(&self, overall: f64, depletion: f64) -> f64 {
         let c = self.molar_area_ratio;
         let ys = self.solidus_mole_fraction - overall;
-        let den = c * (overall - fluid).max(0.0) + ys;
+        let den = c * depletion.max(0.0) + ys;
         -c * ys / (den * den)
     }
 

@@ -27,7 +27,7 @@ pub struct ThermalRamp {
 }
 
 impl ThermalRamp {
-    /// k'' (1/s), κ (1/°C), cooling rate r = −dT/dt (°C/s, > 0), end of the ramp (s, may be ∞).
+    /// k'' (1/s), κ (1/°C, >= 0), cooling rate r = −dT/dt (°C/s, > 0), end of the ramp (s, may be ∞).
     pub fn new(
         k_double_prime_per_s: f64,
         kappa_per_c: f64,
@@ -36,7 +36,7 @@ impl ThermalRamp {
     ) -> Result<Self, TensionError> {
         Ok(Self {
             k: positive("k_double_prime_per_s", k_double_prime_per_s)?,
-            kappa: positive("kappa_per_c", kappa_per_c)?,
+            kappa: non_negative("kappa_per_c", kappa_per_c)?,
             rate: positive("cooling_rate_c_per_s", cooling_rate_c_per_s)?,
             ramp_end_s: if ramp_end_s == f64::INFINITY {
                 ramp_end_s

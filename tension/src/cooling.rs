@@ -198,42 +198,82 @@ impl CoolingProgram {
         })
     }
 
-    /// A user table of (time_s, temperature_c) points, interpolated linearly. Times must start at
-    /// 0 and increase strictly; at least two points.
+    /// A user table of (time_s, temperature_c) rows, interpolated linearly: at least two rows,
+    /// times from exactly 0 and strictly increasing, temperatures finite and never rising (a
+    /// cooling program: cooling and holds, no warming). Eq 5 describes a taut vesicle whose
+    /// equilibrium area shrinks; on warming A_eq grows past the area the volume fills, the vesicle
+    /// goes flaccid, and eq 5 would report a negative tension. Each error names the row.
+    ///
+    /// ```
+    /// use tension::{CoolingProgram, TensionError};
+    /// let c = CoolingProgram::table(&[(0.0, 40.0), (600.0, 35.0), (1200.0, 35.0)]).unwrap();
+    /// assert_eq!(c.temperature_c(300.0), 37.5);
+    /// let e = CoolingProgram::table(&[(0.0, 30.0), (600.0, 40.0)]).unwrap_err();
+    /// assert!(matches!(e, TensionError::TableRow { row: 1, column: "temperature_c", .. }));
+    /// ```
     pub fn table(points: &[(f64, f64)]) -> Result<Self, TensionError> {
         if points.len() < 2 {
             return Err(TensionError::InvalidInput {
                 field: "cooling.table",
-                reason: format!("needs at least 2 points, got {}", points.len()),
+                reason: format!("needs at least 2 rows, got {}", points.len()),
             });
         }
-        if points[0].0 != 0.0 {
-            return Err(TensionError::InvalidParameter {
-                field: "cooling.table[0].time_s",
-                value: points[0].0,
-                valid: "exactly 0",
-            });
-        }
-        let mut pieces = Vec::with_capacity(points.len() - 1);
-        for w in points.windows(2) {
-            let (ta, xa) = w[0];
-            let (tb, xb) = w[1];
-            finite("cooling.table.temperature_c", xa)?;
-            finite("cooling.table.temperature_c", xb)?;
-            if !(tb.is_finite() && tb > ta) {
-                return Err(TensionError::InvalidParameter {
-                    field: "cooling.table.time_s",
-                    value: tb,
-                    valid: "finite and strictly increasing",
-                });
+        let row_error =
+            |row: usize, column: &'static str, value: f64, valid: String| TensionError::TableRow {
+                table: "cooling.table",
+                row,
+                column,
+                value,
+                valid,
+            };
+        for (row, &(time_s, temperature_c)) in points.iter().enumerate() {
+            if !temperature_c.is_finite() {
+                return Err(row_error(
+                    row,
+                    "temperature_c",
+                    temperature_c,
+                    "finite".into(),
+                ));
             }
-            pieces.push(Piece::Linear {
-                t0_s: ta,
-                t1_s: tb,
-                temp0_c: xa,
-                slope_c_per_s: (xb - xa) / (tb - ta),
-            });
+            if row == 0 && time_s != 0.0 {
+                return Err(row_error(0, "time_s", time_s, "exactly 0".into()));
+            }
+            if row == 0 {
+                continue;
+            }
+            let (t_prev, temp_prev) = points[row - 1];
+            if !(time_s.is_finite() && time_s > t_prev) {
+                return Err(row_error(
+                    row,
+                    "time_s",
+                    time_s,
+                    format!("finite and above the previous row's {t_prev} s"),
+                ));
+            }
+            if temperature_c > temp_prev {
+                return Err(row_error(
+                    row,
+                    "temperature_c",
+                    temperature_c,
+                    format!(
+                        "at most the previous row's {temp_prev} °C (a cooling program cools or \
+                         holds; on warming the vesicle goes flaccid and eq 5 does not apply)"
+                    ),
+                ));
+            }
         }
+        let pieces = points
+            .windows(2)
+            .map(|w| {
+                let ((ta, xa), (tb, xb)) = (w[0], w[1]);
+                Piece::Linear {
+                    t0_s: ta,
+                    t1_s: tb,
+                    temp0_c: xa,
+                    slope_c_per_s: (xb - xa) / (tb - ta),
+                }
+            })
+            .collect();
         Ok(Self { pieces })
     }
 
@@ -333,16 +373,57 @@ mod tests {
 
     #[test]
     fn table_interpolates_and_finds_crossings() {
-        let c = CoolingProgram::table(&[(0.0, 40.0), (100.0, 30.0), (200.0, 35.0)]).unwrap();
+        let c = CoolingProgram::table(&[(0.0, 40.0), (100.0, 30.0), (200.0, 30.0), (300.0, 25.0)])
+            .unwrap();
         assert!((c.temperature_c(50.0) - 35.0).abs() < 1e-12);
-        assert_eq!(c.crossing_times_s(35.0), vec![50.0, 200.0]);
-        assert_eq!(c.temperature_span_c(), (30.0, 40.0));
+        assert_eq!(c.crossing_times_s(35.0), vec![50.0]);
+        // the hold at 30 °C has no crossing of its own: its ends are the ramps' crossings
+        assert_eq!(c.crossing_times_s(30.0), vec![100.0, 200.0]);
+        assert_eq!(c.temperature_span_c(), (25.0, 40.0));
     }
 
     #[test]
-    fn non_increasing_table_is_rejected() {
-        let e = CoolingProgram::table(&[(0.0, 40.0), (0.0, 30.0)]).unwrap_err();
-        assert!(e.to_string().contains("time_s"));
+    fn non_increasing_table_time_is_rejected_with_its_row() {
+        let e = CoolingProgram::table(&[(0.0, 40.0), (10.0, 35.0), (10.0, 30.0)]).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TensionError::TableRow {
+                    row: 2,
+                    column: "time_s",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string().contains("cooling.table[2].time_s = 10"),
+            "{e}"
+        );
+        let e = CoolingProgram::table(&[(5.0, 40.0), (10.0, 35.0)]).unwrap_err();
+        assert!(e.to_string().contains("cooling.table[0].time_s = 5"), "{e}");
+        let e = CoolingProgram::table(&[(0.0, 40.0), (10.0, f64::NAN)]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("cooling.table[1].temperature_c = NaN"),
+            "{e}"
+        );
+    }
+
+    /// A table that warms (here from 30 °C to 40 °C, across a 36.3 °C liquidus) is an error naming
+    /// the row where T rises: eq 5 would report a negative tension for the flaccid vesicle.
+    #[test]
+    fn warming_table_is_rejected_with_the_row_where_t_rises() {
+        let e = CoolingProgram::table(&[(0.0, 30.0), (600.0, 30.0), (1200.0, 40.0)]).unwrap_err();
+        assert!(
+            matches!(e, TensionError::TableRow { row: 2, column: "temperature_c", value, .. } if value == 40.0),
+            "{e:?}"
+        );
+        let msg = e.to_string();
+        assert!(msg.contains("cooling.table[2].temperature_c = 40"), "{msg}");
+        assert!(msg.contains("previous row's 30 °C"), "{msg}");
+        // a hold (equal temperatures) is a cooling program
+        assert!(CoolingProgram::table(&[(0.0, 30.0), (600.0, 30.0)]).is_ok());
     }
 
     #[test]

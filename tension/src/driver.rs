@@ -3,7 +3,9 @@
 
 use crate::error::TensionError;
 use crate::problem::{RhsEval, TensionProblem};
-use crate::solution::{HistoryRow, LysisEvent, SolverOptions, StepRecord, TensionSolution};
+use crate::solution::{
+    HistoryRow, LysisEvent, SolverOptions, StepRecord, TensionSolution, PEAK_CONFIRMING_DROP,
+};
 
 /// Counts right-hand-side (membrane model) evaluations.
 ///
@@ -56,8 +58,34 @@ pub(crate) trait Stepper {
     ) -> Result<Attempt, TensionError>;
 }
 
+/// k''h above which a step is stiff: its Hermite cubic says nothing about the interior.
+const STIFF_STEP: f64 = 10.0;
+
+/// Golden-section search for the maximum of `f` on [a, b] (to 1e-6 in the argument): (x, f(x)).
+fn golden_maximum(
+    mut a: f64,
+    mut b: f64,
+    mut f: impl FnMut(f64) -> Result<f64, TensionError>,
+) -> Result<(f64, f64), TensionError> {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    while b - a > 1e-6 {
+        if fc >= fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c)?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d)?;
+        }
+    }
+    Ok(if fc >= fd { (c, fc) } else { (d, fd) })
+}
+
 /// Mixed absolute/relative tolerance.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Tolerance {
     pub rtol: f64,
     pub atol: f64,
@@ -123,184 +151,359 @@ fn check_finite(y: [f64; 2], t: f64) -> Result<(), TensionError> {
     }
 }
 
-/// Solve `problem` with `stepper`.
+/// Where a step attempt ends: its length and whether it lands exactly on the next stop (an output
+/// time or the segment end).
+struct Trial {
+    h: f64,
+    stop: f64,
+    hits_stop: bool,
+}
+
+/// The state of one solve between accepted steps, and what it has recorded so far.
+struct Run<'a> {
+    ev: Evaluator<'a>,
+    tol: Tolerance,
+    /// Order of the stepper's error estimator (the controller's exponent is 1/(order + 1)).
+    order: f64,
+    end: f64,
+    outputs: Vec<f64>,
+    next_out: usize,
+    max_steps: usize,
+    lysis: Option<(f64, f64)>,
+    t: f64,
+    y: [f64; 2],
+    h: f64,
+    steps: usize,
+    rejected: usize,
+    history: Vec<HistoryRow>,
+    records: Vec<StepRecord>,
+    lysis_events: Vec<LysisEvent>,
+}
+
+impl<'a> Run<'a> {
+    /// The state at t = 0: u = ℓ = 0, the first history row, the initial step size.
+    fn start(
+        problem: &'a TensionProblem,
+        opts: &SolverOptions,
+        order: f64,
+    ) -> Result<Self, TensionError> {
+        let mut ev = Evaluator {
+            problem,
+            count: 0,
+            fluid_segment: false,
+            segment_mid_s: 0.0,
+        };
+        let end = problem.end_time_s();
+        let outputs = output_times(problem, opts.output_points);
+        let mut history = Vec::with_capacity(outputs.len());
+        history.push(history_row(problem, &mut ev, 0.0, 0.0)?);
+        // initial step: a fraction of the relaxation time, of the segment, tolerance-scaled
+        let k = problem.k_double_prime_per_s();
+        let h = (0.1 / k).min(60.0).min(end) * opts.rtol.powf(1.0 / (order + 1.0)).max(1e-4);
+        Ok(Self {
+            ev,
+            tol: Tolerance {
+                rtol: opts.rtol,
+                atol: opts.absolute_tolerance(),
+            },
+            order,
+            end,
+            outputs,
+            next_out: 1,
+            max_steps: opts.max_steps,
+            lysis: problem.lysis_strains(),
+            t: 0.0,
+            y: [0.0, 0.0],
+            h,
+            steps: 0,
+            rejected: 0,
+            history,
+            records: Vec::new(),
+            lysis_events: Vec::new(),
+        })
+    }
+
+    fn problem(&self) -> &'a TensionProblem {
+        self.ev.problem
+    }
+
+    /// Integrate over one smooth segment [seg_start, seg_end] (it lies entirely on one side of
+    /// the liquidus: its crossings are breakpoints).
+    fn segment(
+        &mut self,
+        stepper: &mut dyn Stepper,
+        seg_start: f64,
+        seg_end: f64,
+    ) -> Result<(), TensionError> {
+        let problem = self.problem();
+        let mid_c = problem.cooling().temperature_c(0.5 * (seg_start + seg_end));
+        self.ev.fluid_segment = mid_c > problem.membrane().liquidus_temperature_c();
+        self.ev.segment_mid_s = 0.5 * (seg_start + seg_end);
+        let mut f0 = self.ev.rhs(self.t, self.y)?;
+        while self.t < seg_end {
+            f0 = self.step(stepper, f0, seg_end - seg_start, seg_end)?;
+        }
+        self.t = seg_end;
+        Ok(())
+    }
+
+    /// The next attempt: the current step size, shortened to land exactly on the next stop when
+    /// it would reach it or fall just short of it.
+    fn trial(&self, seg_len: f64, seg_end: f64) -> Result<Trial, TensionError> {
+        let t = self.t;
+        let stop = seg_end.min(self.outputs.get(self.next_out).copied().unwrap_or(self.end));
+        let mut h = self.h.min(seg_len);
+        let mut hits_stop = false;
+        if t + h >= stop || stop - (t + h) < 1e-3 * h {
+            h = stop - t;
+            hits_stop = true;
+        }
+        if h <= 1e-14 * t.abs().max(1.0) {
+            return Err(TensionError::StepSizeUnderflow {
+                time_s: t,
+                step_s: h,
+            });
+        }
+        if self.steps + self.rejected >= 4 * self.step_limit() {
+            return Err(self.step_limit_error(t));
+        }
+        Ok(Trial { h, stop, hits_stop })
+    }
+
+    /// Accepted steps allowed: `max_steps` plus one per output time, since the driver stops on
+    /// every output time (so any number of output rows fits).
+    fn step_limit(&self) -> usize {
+        self.max_steps.saturating_add(self.outputs.len())
+    }
+
+    fn step_limit_error(&self, time_s: f64) -> TensionError {
+        TensionError::StepLimit {
+            max_steps: self.step_limit(),
+            time_s,
+            end_s: self.end,
+        }
+    }
+
+    /// One attempt from (t, y); accepted or rejected by the error estimate. Returns f at the
+    /// (possibly new) current point.
+    fn step(
+        &mut self,
+        stepper: &mut dyn Stepper,
+        f0: RhsEval,
+        seg_len: f64,
+        seg_end: f64,
+    ) -> Result<RhsEval, TensionError> {
+        let trial = self.trial(seg_len, seg_end)?;
+        let att = stepper.attempt(&mut self.ev, self.t, self.y, &f0, trial.h, &self.tol)?;
+        let err = if att.error.is_finite() {
+            att.error
+        } else {
+            f64::INFINITY
+        };
+        let fac = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * err.powf(-1.0 / (self.order + 1.0))).clamp(0.2, 5.0)
+        };
+        if err > 1.0 {
+            self.rejected += 1;
+            self.h = trial.h * fac.min(0.9);
+            return Ok(f0);
+        }
+        self.accept(stepper, &f0, &trial, att, fac)
+    }
+
+    /// Record an accepted step (venting if it crosses the lysis strain), advance, adapt the step
+    /// size and write the history rows it reaches.
+    fn accept(
+        &mut self,
+        stepper: &mut dyn Stepper,
+        f0: &RhsEval,
+        trial: &Trial,
+        att: Attempt,
+        fac: f64,
+    ) -> Result<RhsEval, TensionError> {
+        let t = self.t;
+        check_finite(att.y, t + trial.h)?;
+        let t1 = if trial.hits_stop {
+            trial.stop
+        } else {
+            t + trial.h
+        };
+        // f at the step end, from this segment's side of a breakpoint
+        let f1 = match att.f_end {
+            Some(f) => f,
+            None => self.ev.rhs(t1, att.y)?,
+        };
+        let mut rec = StepRecord {
+            t0: t,
+            t1,
+            u0: self.y[0],
+            u1: att.y[0],
+            f0: f0.f[0],
+            f1: f1.f[0],
+            peak: None,
+        };
+        let (mut y1, mut f_next, mut t_next, mut vented) = (att.y, f1, t1, false);
+        if let Some((u_lys, u_res)) = self.lysis {
+            if self.y[0] < u_lys && att.y[0] >= u_lys {
+                let ys = self.locate_lysis(stepper, f0, &mut rec, att.y, u_lys)?;
+                t_next = rec.t1;
+                y1 = [u_res, ys[1]];
+                vented = true;
+            }
+        }
+        rec.peak = self.interior_peak(stepper, f0, &rec)?;
+        self.records.push(rec);
+        self.steps += 1;
+        if self.steps > self.step_limit() {
+            return Err(self.step_limit_error(t_next));
+        }
+        self.t = t_next;
+        self.y = y1;
+        if vented {
+            f_next = self.ev.rhs(self.t, self.y)?;
+        }
+        self.h = if trial.hits_stop && !vented {
+            self.h.max(trial.h * fac)
+        } else {
+            trial.h * fac
+        };
+        if !vented && trial.hits_stop {
+            self.write_outputs()?;
+        }
+        Ok(f_next)
+    }
+
+    /// The lysis crossing inside the step `rec`: located on the Hermite interpolant, then
+    /// re-stepped exactly (secant on the step fraction). Shortens `rec` to end there, records the
+    /// event and returns the state just before venting.
+    fn locate_lysis(
+        &mut self,
+        stepper: &mut dyn Stepper,
+        f0: &RhsEval,
+        rec: &mut StepRecord,
+        y_end: [f64; 2],
+        u_lys: f64,
+    ) -> Result<[f64; 2], TensionError> {
+        let (t, y, t1) = (self.t, self.y, rec.t1);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if rec.hermite(mid) < u_lys {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let mut th = hi;
+        let mut ys = y_end;
+        for _ in 0..4 {
+            let hs = th * (t1 - t);
+            ys = stepper.attempt(&mut self.ev, t, y, f0, hs, &self.tol)?.y;
+            // secant correction using the local slope
+            let slope = rec.f0.max(rec.f1).max(1e-300) * (t1 - t);
+            let dth = (u_lys - ys[0]) / slope;
+            if dth.abs() < 1e-12 {
+                break;
+            }
+            th = (th + dth).clamp(1e-12, 1.0);
+        }
+        let t_event = t + th * (t1 - t);
+        check_finite(ys, t_event)?;
+        let fs = self.ev.rhs(t_event, ys)?;
+        rec.t1 = t_event;
+        rec.u1 = ys[0];
+        rec.f1 = fs.f[0];
+        self.lysis_events.push(LysisEvent {
+            time_s: t_event,
+            temperature_c: self.problem().cooling().temperature_c(t_event),
+        });
+        Ok(ys)
+    }
+
+    /// The interior maximum of u in the step `rec`, taken from the solution itself: every
+    /// candidate value is a re-step by the stepper from the step's start (so it carries the
+    /// step's own error control), never a value of the Hermite cubic. Where k''h >> 1 the cubic's
+    /// end slopes (k'' times the strain's permitted error) make it overshoot the solution by
+    /// orders of magnitude, and it does not see the fast rise after a kink either.
+    ///
+    /// - A resolved step (k''h <= `STIFF_STEP`) whose slope turns (f0 > 0 >= f1): the cubic says
+    ///   where (θ), one re-step says how high.
+    /// - A stiff step that starts rising (f0/k'' > `PEAK_CONFIRMING_DROP` rtol |u0|, as after the
+    ///   liquidus entry): golden-section search of the re-stepped u over ln θ, from well below the
+    ///   relaxation time 1/k'' to the step's end.
+    fn interior_peak(
+        &mut self,
+        stepper: &mut dyn Stepper,
+        f0: &RhsEval,
+        rec: &StepRecord,
+    ) -> Result<Option<(f64, f64)>, TensionError> {
+        let h = rec.t1 - rec.t0;
+        let k_h = -f0.j_uu * h;
+        let mut u_at = |run: &mut Self, theta: f64| -> Result<f64, TensionError> {
+            let y = stepper
+                .attempt(&mut run.ev, rec.t0, run.y, f0, theta * h, &run.tol)?
+                .y;
+            check_finite(y, rec.t0 + theta * h)?;
+            Ok(y[0])
+        };
+        let (theta, u) = if k_h <= STIFF_STEP {
+            let Some(theta) = rec.interior_maximum().filter(|th| *th > 0.0 && *th < 1.0) else {
+                return Ok(None);
+            };
+            (theta, u_at(self, theta)?)
+        } else {
+            // the relaxation target u0 + f0/k'' lies measurably above u0 (relative to u0 only:
+            // a strain far below atol, as at a vanishing cooling rate, still has a peak)
+            if rec.f0 * h <= k_h * PEAK_CONFIRMING_DROP * self.tol.rtol * rec.u0.abs() {
+                return Ok(None);
+            }
+            let lo = (0.01 / k_h).ln();
+            golden_maximum(lo, 0.0, |s| u_at(self, s.exp())).map(|(s, u)| (s.exp(), u))?
+        };
+        Ok((u > rec.u0.max(rec.u1)).then_some((rec.t0 + theta * h, u)))
+    }
+
+    /// History rows at every output time the current time has reached.
+    fn write_outputs(&mut self) -> Result<(), TensionError> {
+        let slack = 1e-12 * self.end.max(1.0);
+        while self.next_out < self.outputs.len() && self.outputs[self.next_out] <= self.t + slack {
+            let row = history_row(self.problem(), &mut self.ev, self.t, self.y[0])?;
+            self.history.push(row);
+            self.next_out += 1;
+        }
+        Ok(())
+    }
+
+    fn finish(self, method: &'static str) -> TensionSolution {
+        TensionSolution {
+            method,
+            history: self.history,
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            rhs_evaluations: self.ev.count,
+            lysis_events: self.lysis_events,
+            records: self.records,
+            final_state: self.y,
+            tolerance: self.tol,
+        }
+    }
+}
+
+/// Solve `problem` with `stepper`: segment by segment between the breakpoints of the
+/// right-hand side, stopping exactly on every output time.
 pub(crate) fn drive(
     problem: &TensionProblem,
     opts: &SolverOptions,
     stepper: &mut dyn Stepper,
 ) -> Result<TensionSolution, TensionError> {
     opts.validate()?;
-    let tol = Tolerance {
-        rtol: opts.rtol,
-        atol: opts.absolute_tolerance(),
-    };
-    let mut ev = Evaluator {
-        problem,
-        count: 0,
-        fluid_segment: false,
-        segment_mid_s: 0.0,
-    };
-    let end = problem.end_time_s();
-    let outputs = output_times(problem, opts.output_points);
-    let segs = problem.segment_times_s().to_vec();
-    let lysis = problem.lysis_strains();
-    let q = stepper.estimator_order();
-
-    let mut t = 0.0;
-    let mut y = [0.0, 0.0];
-    let mut history = Vec::with_capacity(outputs.len());
-    history.push(history_row(problem, &mut ev, 0.0, 0.0)?);
-    let mut next_out = 1usize;
-    let mut records: Vec<StepRecord> = Vec::new();
-    let mut lysis_events = Vec::new();
-    let (mut steps, mut rejected) = (0usize, 0usize);
-    // initial step: a fraction of the relaxation time, of the segment, tolerance-scaled
-    let k = problem.k_double_prime_per_s();
-    let mut h = (0.1 / k).min(60.0).min(end) * opts.rtol.powf(1.0 / (q + 1.0)).max(1e-4);
-
-    for w in segs.windows(2) {
-        let (seg_start, seg_end) = (w[0], w[1]);
-        if seg_end <= t {
-            continue;
+    let mut run = Run::start(problem, opts, stepper.estimator_order())?;
+    for w in problem.segment_times_s().windows(2) {
+        if w[1] > run.t {
+            run.segment(stepper, w[0], w[1])?;
         }
-        // the segment lies entirely on one side of the liquidus (its crossings are breakpoints)
-        let mid_c = problem.cooling().temperature_c(0.5 * (seg_start + seg_end));
-        ev.fluid_segment = mid_c > problem.membrane().liquidus_temperature_c();
-        ev.segment_mid_s = 0.5 * (seg_start + seg_end);
-        let mut f0 = ev.rhs(t, y)?;
-        while t < seg_end {
-            let stop = seg_end.min(outputs.get(next_out).copied().unwrap_or(end));
-            let mut h_try = h.min(seg_end - seg_start);
-            let mut hits_stop = false;
-            if t + h_try >= stop || stop - (t + h_try) < 1e-3 * h_try {
-                h_try = stop - t;
-                hits_stop = true;
-            }
-            if h_try <= 1e-14 * t.abs().max(1.0) {
-                return Err(TensionError::StepSizeUnderflow {
-                    time_s: t,
-                    step_s: h_try,
-                });
-            }
-            if steps + rejected >= 4 * opts.max_steps {
-                return Err(TensionError::StepLimit {
-                    max_steps: opts.max_steps,
-                    time_s: t,
-                    end_s: end,
-                });
-            }
-            let att = stepper.attempt(&mut ev, t, y, &f0, h_try, &tol)?;
-            let err = if att.error.is_finite() {
-                att.error
-            } else {
-                f64::INFINITY
-            };
-            let fac = if err == 0.0 {
-                5.0
-            } else {
-                (0.9 * err.powf(-1.0 / (q + 1.0))).clamp(0.2, 5.0)
-            };
-            if err > 1.0 {
-                rejected += 1;
-                h = h_try * fac.min(0.9);
-                continue;
-            }
-            check_finite(att.y, t + h_try)?;
-            let t1 = if hits_stop { stop } else { t + h_try };
-            let mut y1 = att.y;
-            // f at the step end, from this segment's side of a breakpoint
-            let f1 = match att.f_end {
-                Some(f) => f,
-                None => ev.rhs(t1, y1)?,
-            };
-            let mut rec = StepRecord {
-                t0: t,
-                t1,
-                u0: y[0],
-                u1: y1[0],
-                f0: f0.f[0],
-                f1: f1.f[0],
-            };
-            let mut f_next = f1;
-            let mut t_next = t1;
-            let mut vented = false;
-            if let Some((u_lys, u_res)) = lysis {
-                if y[0] < u_lys && y1[0] >= u_lys {
-                    // locate the crossing on the Hermite interpolant, then re-step exactly
-                    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if rec.hermite(mid) < u_lys {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    let mut th = hi;
-                    let mut ys = y1;
-                    for _ in 0..4 {
-                        let hs = th * (t1 - t);
-                        let a = stepper.attempt(&mut ev, t, y, &f0, hs, &tol)?;
-                        ys = a.y;
-                        // secant correction using the local slope
-                        let slope = rec.f0.max(rec.f1).max(1e-300) * (t1 - t);
-                        let dth = (u_lys - ys[0]) / slope;
-                        if dth.abs() < 1e-12 {
-                            break;
-                        }
-                        th = (th + dth).clamp(1e-12, 1.0);
-                    }
-                    t_next = t + th * (t1 - t);
-                    check_finite(ys, t_next)?;
-                    let fs = ev.rhs(t_next, ys)?;
-                    rec.t1 = t_next;
-                    rec.u1 = ys[0];
-                    rec.f1 = fs.f[0];
-                    lysis_events.push(LysisEvent {
-                        time_s: t_next,
-                        temperature_c: problem.cooling().temperature_c(t_next),
-                    });
-                    y1 = [u_res, ys[1]];
-                    vented = true;
-                }
-            }
-            records.push(rec);
-            steps += 1;
-            if steps > opts.max_steps {
-                return Err(TensionError::StepLimit {
-                    max_steps: opts.max_steps,
-                    time_s: t_next,
-                    end_s: end,
-                });
-            }
-            t = t_next;
-            y = y1;
-            if vented {
-                f_next = ev.rhs(t, y)?;
-            }
-            f0 = f_next;
-            h = if hits_stop && !vented {
-                h.max(h_try * fac)
-            } else {
-                h_try * fac
-            };
-            if !vented && hits_stop {
-                while next_out < outputs.len() && outputs[next_out] <= t + 1e-12 * end.max(1.0) {
-                    history.push(history_row(problem, &mut ev, t, y[0])?);
-                    next_out += 1;
-                }
-            }
-        }
-        t = seg_end;
     }
-    Ok(TensionSolution {
-        method: stepper.name(),
-        history,
-        steps,
-        rejected_steps: rejected,
-        rhs_evaluations: ev.count,
-        lysis_events,
-        records,
-        final_state: y,
-    })
+    Ok(run.finish(stepper.name()))
 }

@@ -7,12 +7,14 @@
 //!
 //! For κ_F = κ_S = κ the integral drops out and ln A_eq = κ (T − T0) − ΔA^{f-s} (φs(T) − φs(T0))
 //! (the closed form); otherwise the integral is evaluated by Gauss-Legendre quadrature between the
-//! breakpoints of φs(T) (where it is smooth).
+//! breakpoints of φs(T) (where it is smooth). The formulas of eqs 1B and 1C themselves are
+//! [`phase::equilibrium_area::AreaExpansion`]'s; this module supplies the integral.
 
 use crate::error::{finite, TensionError};
 use crate::membrane::SolidFraction;
 use crate::properties::PhysicalProperties;
 use crate::quadrature::integrate;
+use phase::equilibrium_area::AreaExpansion;
 use std::sync::Arc;
 
 /// Longest quadrature piece (°C): φs is smooth between breakpoints, 1 K pieces of a 10-point rule
@@ -32,7 +34,7 @@ const MAX_PIECE_C: f64 = 1.0;
 #[derive(Clone)]
 pub struct EquilibriumArea {
     membrane: Arc<dyn SolidFraction>,
-    props: PhysicalProperties,
+    law: AreaExpansion,
     reference_c: f64,
     phi_reference: f64,
     /// Breakpoints and T0, ascending, with ∫_{T0}^{node} φs dT at each (general κ only).
@@ -60,12 +62,12 @@ impl EquilibriumArea {
         let phi_reference = membrane.solid_area_fraction(reference_c)?;
         let mut s = Self {
             membrane,
-            props,
+            law: props.area_expansion()?,
             reference_c,
             phi_reference,
             nodes: Vec::new(),
         };
-        if !props.equal_expansivities() {
+        if !s.law.equal_expansivities() {
             let (lo, hi) = s.membrane.valid_range_c();
             let mut temps: Vec<f64> = s
                 .membrane
@@ -145,15 +147,19 @@ impl EquilibriumArea {
 
     /// ln(A_eq(T)/A_eq(T0)), eq 1B integrated (closed form for κ_F = κ_S).
     pub fn ln_area(&self, temperature_c: f64) -> Result<f64, TensionError> {
-        let p = &self.props;
         let phi = self.membrane.solid_area_fraction(temperature_c)?;
-        let mut ln = p.thermal_expansivity_fluid_per_c * (temperature_c - self.reference_c)
-            - p.area_change_fluid_to_solid * (phi - self.phi_reference);
-        if !p.equal_expansivities() {
-            ln += (p.thermal_expansivity_solid_per_c - p.thermal_expansivity_fluid_per_c)
-                * self.phi_integral(temperature_c)?;
-        }
-        Ok(ln)
+        let integral = if self.law.equal_expansivities() {
+            0.0
+        } else {
+            self.phi_integral(temperature_c)?
+        };
+        Ok(self.law.ln_relative_area(
+            temperature_c,
+            self.reference_c,
+            phi,
+            self.phi_reference,
+            integral,
+        ))
     }
 
     /// A_eq(T)/A_eq(T0).
@@ -161,22 +167,24 @@ impl EquilibriumArea {
         Ok(self.ln_area(temperature_c)?.exp())
     }
 
+    /// The material constants of eqs 1B-1C (κ_F, κ_S, ΔA^{f-s}).
+    pub fn area_expansion(&self) -> &AreaExpansion {
+        &self.law
+    }
+
     /// κ'(T) of eq 1C (1/°C): κ_F (1 − φs) + κ_S φs − ΔA dφs/dT.
     pub fn effective_expansivity_per_c(&self, temperature_c: f64) -> Result<f64, TensionError> {
-        effective_expansivity(&*self.membrane, &self.props, temperature_c)
+        effective_expansivity(&*self.membrane, &self.law, temperature_c)
     }
 }
 
-/// κ'(T) of eq 1C (1/°C).
+/// κ'(T) of eq 1C (1/°C) for `membrane`, from φs(T) and dφs/dT.
 pub(crate) fn effective_expansivity(
     membrane: &dyn SolidFraction,
-    p: &PhysicalProperties,
+    law: &AreaExpansion,
     temperature_c: f64,
 ) -> Result<f64, TensionError> {
     let phi = membrane.solid_area_fraction(temperature_c)?;
     let dphi = membrane.d_solid_area_fraction_dt(temperature_c)?;
-    Ok(
-        p.thermal_expansivity_fluid_per_c * (1.0 - phi) + p.thermal_expansivity_solid_per_c * phi
-            - p.area_change_fluid_to_solid * dphi,
-    )
+    Ok(law.effective_expansivity_per_c(phi, dphi))
 }

@@ -25,7 +25,21 @@ pub enum TensionError {
     },
     /// The phase model refused an evaluation (temperature outside its valid range, ...).
     #[error("phase model: {0}")]
-    Phase(String),
+    Phase(#[from] phase::PhaseError),
+    /// One row of a table (the cooling program's `(time_s, temperature_c)` rows) is invalid.
+    #[error("invalid {table}[{row}].{column} = {value}: must be {valid}")]
+    TableRow {
+        /// Name of the table.
+        table: &'static str,
+        /// Index of the offending row, from 0.
+        row: usize,
+        /// Column of the offending value.
+        column: &'static str,
+        /// The value that was supplied.
+        value: f64,
+        /// What the value must be.
+        valid: String,
+    },
     /// The requested combination of model switches is not supported by this solver.
     #[error("{solver} does not support {feature}; use the general integrator")]
     Unsupported {

@@ -1,11 +1,13 @@
 //! A lever-rule membrane with a straight liquidus line, the model behind eqs 8-9.
 //!
-//! x_A(T) = z_A − (T_liq − T)/S_liq below T_liq, φs from the inverse lever rule (eq S1):
-//! φs = (1 + (1/c)(z_A − y_A)/(x_A − z_A))⁻¹. Useful as an analytic membrane in tests and for
-//! systems whose phase diagram is only known by its liquidus slope.
+//! x_A(T) = z_A − (T_liq − T)/S_liq below T_liq, and φs from the lever rule of eq S1
+//! ([`phase::LeverRule`], the one implementation) with the fluid's depletion
+//! z_A − x_A = (T_liq − T)/S_liq. Useful as an analytic membrane in tests and for systems whose
+//! phase diagram is only known by its liquidus slope.
 
-use crate::error::{positive, TensionError};
+use crate::error::{finite, positive, TensionError};
 use crate::membrane::{PhaseError, SolidFraction};
+use phase::LeverRule;
 
 /// φs(T) for a straight liquidus of slope `slope_k` (K per unit mole fraction) through
 /// (z_A, T_liq).
@@ -19,8 +21,7 @@ use crate::membrane::{PhaseError, SolidFraction};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearLiquidus {
     z: f64,
-    y: f64,
-    c: f64,
+    lever: LeverRule,
     t_liq: f64,
     slope: f64,
 }
@@ -35,8 +36,8 @@ impl LinearLiquidus {
         slope_k: f64,
     ) -> Result<Self, TensionError> {
         let z = positive("dppc_mole_fraction", dppc_mole_fraction)?;
-        let y = positive("solidus_mole_fraction", solidus_mole_fraction)?;
-        if !(z < y && y <= 1.0) {
+        let lever = LeverRule::try_new(solidus_mole_fraction, molar_area_ratio)?;
+        if z >= lever.solidus_mole_fraction() {
             return Err(TensionError::InvalidParameter {
                 field: "dppc_mole_fraction",
                 value: z,
@@ -45,9 +46,8 @@ impl LinearLiquidus {
         }
         Ok(Self {
             z,
-            y,
-            c: positive("molar_area_ratio", molar_area_ratio)?,
-            t_liq: crate::error::finite("liquidus_temperature_c", liquidus_temperature_c)?,
+            lever,
+            t_liq: finite("liquidus_temperature_c", liquidus_temperature_c)?,
             slope: positive("slope_k", slope_k)?,
         })
     }
@@ -71,6 +71,11 @@ impl LinearLiquidus {
             })
         }
     }
+
+    /// The fluid's depletion z_A − x_A = (T_liq − T)/S_liq (>= 0 at and below the liquidus).
+    fn depletion(&self, t: f64) -> f64 {
+        (self.t_liq - t) / self.slope
+    }
 }
 
 impl SolidFraction for LinearLiquidus {
@@ -79,9 +84,9 @@ impl SolidFraction for LinearLiquidus {
         if t > self.t_liq {
             return Ok(0.0);
         }
-        // φs = c (x − z) / (c (x − z) + (z − y)), which is 0 at x = z
-        let d = (t - self.t_liq) / self.slope; // x − z <= 0
-        Ok(self.c * d / (self.c * d + (self.z - self.y)))
+        Ok(self
+            .lever
+            .solid_area_fraction_of_depletion(self.z, self.depletion(t)))
     }
 
     fn d_solid_area_fraction_dt(&self, t: f64) -> Result<f64, PhaseError> {
@@ -89,9 +94,11 @@ impl SolidFraction for LinearLiquidus {
         if t > self.t_liq {
             return Ok(0.0);
         }
-        let d = (t - self.t_liq) / self.slope;
-        let den = self.c * d + (self.z - self.y);
-        Ok(self.c * (self.z - self.y) / (den * den) / self.slope)
+        // dx_A/dT = 1/S_liq
+        Ok(self
+            .lever
+            .d_solid_area_fraction_d_fluid_of_depletion(self.z, self.depletion(t))
+            / self.slope)
     }
 
     fn liquidus_temperature_c(&self) -> f64 {

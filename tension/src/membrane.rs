@@ -1,12 +1,4 @@
-//! The membrane's solid area fraction φs(T), from the `phase` crate (re-exported), and the
-//! conversion of its errors.
-
-use crate::error::TensionError;
+//! The membrane's solid area fraction φs(T), from the `phase` crate (re-exported); its errors
+//! arrive as [`crate::TensionError::Phase`].
 
 pub use phase::{Membrane, PhaseError, SolidFraction};
-
-impl From<PhaseError> for TensionError {
-    fn from(e: PhaseError) -> Self {
-        TensionError::Phase(e.to_string())
-    }
-}

@@ -351,7 +351,7 @@ impl TensionProblem {
         let kappa = if fluid {
             self.props.thermal_expansivity_fluid_per_c
         } else {
-            effective_expansivity(&*self.membrane, &self.props, temp)?
+            effective_expansivity(&*self.membrane, self.equilibrium.area_expansion(), temp)?
         };
         let phi = if fluid || self.model.permeability == PermeabilityModel::Fluid {
             0.0
@@ -368,17 +368,8 @@ impl TensionProblem {
         })
     }
 
-    /// ℓ(t) = ln(A_eq(T(t))/A_eq(T0)): closed form for κ_F = κ_S, quadrature otherwise.
+    /// ℓ(t) = ln(A_eq(T(t))/A_eq(T0)) of eq 1B: closed form for κ_F = κ_S, quadrature otherwise.
     pub(crate) fn ln_equilibrium_area_at(&self, t: f64) -> Result<f64, TensionError> {
-        let temp = self.cooling.temperature_c(t);
-        if self.props.equal_expansivities() {
-            let phi = self.membrane.solid_area_fraction(temp)?;
-            Ok(
-                self.props.thermal_expansivity_fluid_per_c * (temp - self.start_c)
-                    - self.props.area_change_fluid_to_solid * (phi - self.phi0),
-            )
-        } else {
-            self.equilibrium.ln_area(temp)
-        }
+        self.equilibrium.ln_area(self.cooling.temperature_c(t))
     }
 }

@@ -1,6 +1,7 @@
 //! Physical properties of the membrane and its surroundings (Table 1 of the paper).
 
-use crate::error::{positive, TensionError};
+use crate::error::{non_negative, positive, TensionError};
+use phase::equilibrium_area::AreaExpansion;
 
 /// Physical property data of Table 1, with units in the field names.
 ///
@@ -61,15 +62,16 @@ impl Default for PhysicalProperties {
 }
 
 impl PhysicalProperties {
-    /// Check that every value is finite and positive (the expansivities and ΔA may not be
-    /// negative either: a membrane that expands on cooling is outside this model), and that the
-    /// permeation temperature is above absolute zero.
+    /// Check that every value is finite and positive, except the expansivities κ_F, κ_S and
+    /// ΔA^{f-s}, which may also be 0 (a phase without thermal expansion, a transition without
+    /// area change) but not negative (a membrane that expands on cooling is outside this model);
+    /// ΔA^{f-s} < 1, and the permeation temperature above absolute zero.
     pub fn validate(&self) -> Result<(), TensionError> {
-        positive(
+        non_negative(
             "thermal_expansivity_fluid_per_c",
             self.thermal_expansivity_fluid_per_c,
         )?;
-        positive(
+        non_negative(
             "thermal_expansivity_solid_per_c",
             self.thermal_expansivity_solid_per_c,
         )?;
@@ -78,7 +80,7 @@ impl PhysicalProperties {
             "water_permeability_um_per_s",
             self.water_permeability_um_per_s,
         )?;
-        positive(
+        non_negative(
             "area_change_fluid_to_solid",
             self.area_change_fluid_to_solid,
         )?;
@@ -86,7 +88,7 @@ impl PhysicalProperties {
             return Err(TensionError::InvalidParameter {
                 field: "area_change_fluid_to_solid",
                 value: self.area_change_fluid_to_solid,
-                valid: "in (0, 1)",
+                valid: "in [0, 1)",
             });
         }
         positive("solid_molecular_area_a2", self.solid_molecular_area_a2)?;
@@ -108,15 +110,24 @@ impl PhysicalProperties {
         Ok(())
     }
 
+    /// κ_F, κ_S and ΔA^{f-s}: the constants of eqs 1B-1C, for `phase`'s formulas.
+    ///
+    /// ```
+    /// use tension::PhysicalProperties;
+    /// let law = PhysicalProperties::default().area_expansion().unwrap();
+    /// assert!(law.equal_expansivities());
+    /// ```
+    pub fn area_expansion(&self) -> Result<AreaExpansion, TensionError> {
+        Ok(AreaExpansion::new(
+            self.thermal_expansivity_fluid_per_c,
+            self.thermal_expansivity_solid_per_c,
+            self.area_change_fluid_to_solid,
+        )?)
+    }
+
     /// c = A_S/A_F, the molar area ratio of the lever rule (eq S1, eq 9).
     pub fn molar_area_ratio(&self) -> f64 {
         self.solid_molecular_area_a2 / self.fluid_molecular_area_a2
-    }
-
-    /// True when κ_F = κ_S exactly, so that the closed form ln A_eq = κ(T−T0) − ΔA(φs(T)−φs(T0))
-    /// holds (eq 1B integrated).
-    pub fn equal_expansivities(&self) -> bool {
-        self.thermal_expansivity_fluid_per_c == self.thermal_expansivity_solid_per_c
     }
 }
 

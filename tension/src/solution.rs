@@ -1,6 +1,11 @@
 //! Solver options and the solution record shared by every solver.
 
+use crate::driver::Tolerance;
 use crate::error::{positive, TensionError};
+
+/// A fall of u below a running maximum confirms that maximum as a peak once it exceeds this many
+/// tolerance units (atol + rtol |u|): smaller wiggles are within the solution's permitted error.
+pub(crate) const PEAK_CONFIRMING_DROP: f64 = 10.0;
 
 /// Tolerances and limits of a solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,7 +14,9 @@ pub struct SolverOptions {
     pub rtol: f64,
     /// Absolute tolerance on u; `None` means `1e-3 · rtol` (u of 1e-3 is τ ≈ 0.24 mN/m).
     pub atol: Option<f64>,
-    /// Maximum number of accepted steps.
+    /// Maximum number of accepted steps besides the stops at output times: the driver stops on
+    /// every output time, so the limit it applies is `max_steps` plus the number of output rows
+    /// (any `output_points` fits).
     pub max_steps: usize,
     /// Number of history rows, equally spaced in time from 0 to the end (segment breakpoints such
     /// as the liquidus entry are added as rows too). The solvers stop exactly on these times.
@@ -94,6 +101,9 @@ pub(crate) struct StepRecord {
     pub u1: f64,
     pub f0: f64,
     pub f1: f64,
+    /// The interior maximum (time, u) when u turns over inside the step, re-stepped by the
+    /// solver to that time (so as accurate as a step end).
+    pub peak: Option<(f64, f64)>,
 }
 
 impl StepRecord {
@@ -165,6 +175,7 @@ pub struct TensionSolution {
     pub(crate) records: Vec<StepRecord>,
     /// u and ℓ at the end time.
     pub final_state: [f64; 2],
+    pub(crate) tolerance: Tolerance,
 }
 
 impl TensionSolution {
@@ -196,45 +207,40 @@ impl TensionSolution {
         Some(r.hermite(th))
     }
 
-    /// Largest areal strain at a step point or at a refined interior maximum.
-    pub fn max_strain(&self) -> f64 {
-        let mut m = 0.0f64;
-        for r in &self.records {
-            m = m.max(r.u0).max(r.u1);
-            if let Some(th) = r.interior_maximum() {
-                m = m.max(r.hermite(th));
-            }
-        }
-        m
+    /// The points where u is known to the solver's tolerance, in time order: both ends of every
+    /// accepted step (after a lysis event the next step starts at the vented strain) and the
+    /// re-stepped interior maxima.
+    fn accurate_points(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.records.iter().flat_map(|r| {
+            [Some((r.t0, r.u0)), r.peak, Some((r.t1, r.u1))]
+                .into_iter()
+                .flatten()
+        })
     }
 
-    /// First maximum of u(t) at or after `after_s` that is not at the end: (time, strain).
-    /// A maximum at a kink of the cooling program (ramp → hold) counts.
+    /// Largest areal strain over the accurate points (step ends and re-stepped interior maxima;
+    /// never a value of the interpolant, which overshoots on stiff steps).
+    pub fn max_strain(&self) -> f64 {
+        self.accurate_points().fold(0.0f64, |m, p| m.max(p.1))
+    }
+
+    /// First maximum of u(t) at or after `after_s` that is not at the end: (time, strain). It is
+    /// the running maximum of the accurate points, confirmed when u falls below it by more than
+    /// the solution's permitted error (`PEAK_CONFIRMING_DROP` tolerance units); `None` when u
+    /// rises (or stays level within that error) to the end. A maximum at a kink of the cooling
+    /// program (ramp → hold) or at a lysis event counts.
     pub fn first_peak_after(&self, after_s: f64) -> Option<(f64, f64)> {
-        let end = self.records.last()?.t1;
-        for (i, r) in self.records.iter().enumerate() {
-            if r.t1 < after_s {
-                continue;
-            }
-            if let Some(th) = r.interior_maximum() {
-                let t = r.t0 + th * (r.t1 - r.t0);
-                if t >= after_s && t < end * (1.0 - 1e-12) {
-                    // a maximum exactly at the step end counts only if the next step falls
-                    if th < 1.0 {
-                        return Some((t, r.hermite(th)));
-                    }
-                    if let Some(next) = self.records.get(i + 1) {
-                        if next.f0 <= 0.0 {
-                            return Some((r.t1, r.u1));
-                        }
+        let mut best: Option<(f64, f64)> = None;
+        for (t, u) in self.accurate_points().filter(|p| p.0 >= after_s) {
+            match best {
+                Some((_, top)) if u <= top => {
+                    let drop = PEAK_CONFIRMING_DROP
+                        * (self.tolerance.atol + self.tolerance.rtol * top.abs());
+                    if top - u > drop {
+                        return best;
                     }
                 }
-            } else if r.f1 > 0.0 && r.t1 >= after_s {
-                if let Some(next) = self.records.get(i + 1) {
-                    if next.f0 <= 0.0 && next.t0 == r.t1 {
-                        return Some((r.t1, r.u1));
-                    }
-                }
+                _ => best = Some((t, u)),
             }
         }
         None

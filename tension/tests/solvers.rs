@@ -383,20 +383,40 @@ fn bad_input_is_a_named_error() {
     assert!(matches!(e, TensionError::StepLimit { .. }));
 }
 
-/// A user table that heats back out of the two-phase region: the run crosses the liquidus twice
-/// (both are breakpoints), tension relaxes on heating, and the two solvers agree.
+/// A user table that cools into the two-phase region, holds and cools again: every joint is a
+/// breakpoint, the tension relaxes during the hold, and the two solvers agree. A table that warms
+/// is refused with the row where T rises (eq 5 would give a negative tension on warming).
 #[test]
-fn table_heating_back_across_the_liquidus() {
+fn table_cool_hold_cool_and_warming_refused() {
     let p = problem(
         sharp(),
         30.0,
-        CoolingProgram::table(&[(0.0, 40.0), (1200.0, 34.0), (2400.0, 40.0)]).unwrap(),
+        CoolingProgram::table(&[(0.0, 40.0), (1200.0, 34.0), (2400.0, 34.0), (3000.0, 30.0)])
+            .unwrap(),
     );
-    assert!(p.segment_times_s().len() >= 4);
+    assert!(p.segment_times_s().len() >= 5);
     let a = solve_convolution(&p, &SolverOptions::with_rtol(1e-11)).unwrap();
     let b = solve_rodas4(&p, &SolverOptions::with_rtol(1e-11)).unwrap();
     assert!(max_rel_diff(&b, &a) < 1e-9, "{:e}", max_rel_diff(&b, &a));
-    // heating expands A_eq: the vesicle goes floppy, u < 0 is the areal strain of a flaccid
-    // vesicle in this model (eq 5 does not clip at zero tension)
-    assert!(a.final_strain() < a.max_strain());
+    let at = |t: f64| {
+        a.history
+            .iter()
+            .find(|r| r.time_s == t)
+            .unwrap()
+            .tension_mn_per_m
+    };
+    assert!(at(2400.0) < at(1200.0));
+    assert!(a.history.iter().all(|r| r.tension_mn_per_m >= 0.0));
+    let e = CoolingProgram::table(&[(0.0, 40.0), (1200.0, 34.0), (2400.0, 40.0)]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            TensionError::TableRow {
+                row: 2,
+                column: "temperature_c",
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
