@@ -27,9 +27,11 @@
 //!   Units: R = 1 with 4πR² the discrete total area.
 //! - [`outline`]: [`Outline`] (eq M1: `radius`, `area` exact, `perimeter`, `inner_radius`,
 //!   `outer_radius`, `shape_class`), `a_from_alpha`, `alpha_from_a`, [`ShapeClass`].
-//! - [`io`]: `write_vtk`, `write_vtu` (VTK XML), `write_ply` (per-vertex / per-facet [`io::Field`]s), `read_ply`,
-//!   `read_obj`, `write_fe` (Surface Evolver datafile; [`io::FeOptions`] carries extra header
-//!   text such as quantity declarations and per-facet method instance names).
+//! - [`io`]: `write_vtk` (legacy VTK unstructured grid), `write_vtu` (VTK XML), `write_ply`
+//!   (per-vertex / per-facet [`io::Field`]s; meshio and ParaView read all three), `read_ply`
+//!   (ASCII and binary), `read_obj`, `write_fe` and `read_fe` (Surface Evolver datafile;
+//!   [`io::FeOptions`] carries extra header text such as quantity declarations and per-facet
+//!   method instance names).
 //! - [`transfer`]: `transfer_state(source, source_state, target_points)` carries a state of one
 //!   triangulation onto another of the same surface (central projection, barycentric
 //!   interpolation; mesh continuation from a coarse relaxed state to a fine mesh).

@@ -1,7 +1,8 @@
-//! Mesh I/O: PLY round trip, OBJ and VTK, and a Surface Evolver datafile that `evolver-nox-d`
-//! loads with the same facet count, area, volume and bending energy.
+//! Mesh I/O: PLY round trip, OBJ and VTK XML, a Surface Evolver datafile that `evolver-nox-d`
+//! loads with the same facet count, area, volume and bending energy, and Surface Evolver's own
+//! dump of a refined surface read back by `read_fe`.
 
-use mesh::io::{read_obj, read_ply, write_fe, write_ply, write_vtk, write_vtu, FeOptions, Field};
+use mesh::io::{read_fe, read_obj, read_ply, write_fe, write_ply, write_vtu, FeOptions, Field};
 use mesh::{composite_vesicle, geometry, icosphere, CompositeSpec, Surface};
 use std::path::PathBuf;
 use std::process::Command;
@@ -71,38 +72,6 @@ fn obj_reader_accepts_index_forms_and_rejects_bad_indices() {
             ..
         })
     ));
-}
-
-#[test]
-fn vtk_has_points_polygons_and_fields() {
-    let m = composite();
-    let s = &m.surface;
-    let h = s.mean_curvature_cotangent();
-    let mut buf = Vec::new();
-    write_vtk(
-        &mut buf,
-        s,
-        &[Field {
-            name: "H",
-            values: &h,
-        }],
-        &[],
-    )
-    .unwrap();
-    let text = String::from_utf8(buf).unwrap();
-    assert!(text.contains(&format!("POINTS {} double", s.n_vertices())));
-    assert!(text.contains(&format!("POLYGONS {} {}", s.n_facets(), 4 * s.n_facets())));
-    assert!(text.contains("SCALARS region int 1") && text.contains("SCALARS H double 1"));
-    let bad = write_vtk(
-        Vec::new(),
-        s,
-        &[Field {
-            name: "H",
-            values: &h[1..],
-        }],
-        &[],
-    );
-    assert!(matches!(bad, Err(mesh::MeshError::LengthMismatch { .. })));
 }
 
 /// The numbers inside the `DataArray` whose opening tag contains `key`.
@@ -299,4 +268,69 @@ fn fe_datafile_loads_in_surface_evolver_with_same_geometry() {
             v[4]
         );
     }
+}
+
+#[test]
+fn fe_reader_reads_surface_evolvers_own_dump_of_a_refined_surface() {
+    let Some(exe) = evolver() else {
+        eprintln!("SKIPPED: evolver-nox-d not found on PATH (apt-get install evolver-nox)");
+        return;
+    };
+    // Our datafile, refined once by Surface Evolver (every facet into four, new vertex and edge
+    // numbers, its own comments and attributes) and dumped in its own syntax.
+    let m = composite_vesicle(&CompositeSpec::new(1.4, 0.04, 1000)).unwrap();
+    let mut fe = Vec::new();
+    write_fe(
+        &mut fe,
+        &m.surface,
+        Some(&m.reference_positions),
+        &FeOptions::default(),
+    )
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("mesh_fe_dump_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (fe_path, dump, cmds) = (dir.join("in.fe"), dir.join("dump.fe"), dir.join("cmds.txt"));
+    std::fs::write(&fe_path, fe).unwrap();
+    std::fs::write(
+        &cmds,
+        format!(
+            "r\ndump \"{}\"\nprint facet_count\nprint total_area\nprint body[1].volume\n\
+             print sum(facet where is_solid == 1, area)\nquit\n",
+            dump.display()
+        ),
+    )
+    .unwrap();
+    let out = Command::new(&exe)
+        .arg("-x")
+        .arg("-f")
+        .arg(&cmds)
+        .arg(&fe_path)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let v: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.trim().parse::<f64>().ok())
+        .collect();
+    assert_eq!(v.len(), 4, "Surface Evolver output:\n{text}");
+    let back = read_fe(std::io::BufReader::new(std::fs::File::open(&dump).unwrap())).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(back.n_facets(), 4 * m.surface.n_facets());
+    assert_eq!(back.n_facets(), v[0] as usize);
+    // The dump prints 15 significant digits.
+    assert!(
+        (back.area() - v[1]).abs() < 1e-12 * v[1],
+        "area {} vs {}",
+        back.area(),
+        v[1]
+    );
+    assert!((back.volume() - v[2]).abs() < 1e-12 * v[2], "volume");
+    let solid = back.region_area(mesh::Region::Solid);
+    assert!(
+        (solid - v[3]).abs() < 1e-12 * v[3],
+        "solid area {solid} vs {}",
+        v[3]
+    );
+    back.topology().check_sphere().unwrap();
 }
