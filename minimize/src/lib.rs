@@ -15,6 +15,9 @@
 //!   two-cap start at the target v̄ ([`embedding`]),
 //!   adaptive v̄ ramp at Y = 10⁴, adaptive √10 stiffness ramp, final 10⁻⁹ run with
 //!   the saddle check); [`Relaxation::stiffen`] continues to a thinner solid.
+//! - [`relax_tension`] / [`TensionProtocol`]: the tension ensemble, G = E + τA minimised at
+//!   fixed V ([`tension_ensemble`] for the units and signs), cold or warm-started
+//!   ([`relax_tension_from`]).
 //!
 //! # Algorithm (one iteration)
 //! 1. Iterates are feasible: after every trial step the constraints are restored to
@@ -59,6 +62,8 @@ mod problem;
 mod protocol;
 mod richardson;
 mod solver;
+pub mod tension_ensemble;
+mod tension_protocol;
 pub mod vesicle;
 
 pub use error::MinimizeError;
@@ -78,6 +83,11 @@ pub use richardson::{richardson, Richardson};
 pub use solver::{
     Counts, FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, RestorationMetric,
     Settings, State, StepKind,
+};
+pub use tension_ensemble::{held_volume, tension_weight, TensionProblem, TensionReport};
+pub use tension_protocol::{
+    relax_tension, relax_tension_from, TensionProgress, TensionProtocol, TensionRelaxation,
+    TensionStart, TensionStep, SETTLE_RUNS,
 };
 pub use vesicle::{
     ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,

@@ -1024,6 +1024,22 @@ pub struct BranchTension {
 }
 
 impl Relaxation {
+    /// The reduced tension τR²/B of the converged state from its fluid-area multiplier ν
+    /// (L = E + Σ ν (c − c₀), so τ = −∂E/∂A\_fluid = ν at fixed V and A\_solid by the envelope
+    /// theorem), with R² = A/4π the radius of the total area held and B the bending modulus:
+    /// τR²/B = ν A/(4πB), equal to 3v̄ ∂e/∂v̄ + 2φs ∂e/∂φs with e = E/(8πB)
+    /// (`morphology::legendre`). ν is fitted to the fluid's normal forces at the state
+    /// (`tension_ensemble::fluid_area_multiplier`; within about 10⁻⁶ of the solver's
+    /// [`crate::State::multipliers`], and free of the stiff solid's residual forces), so that the
+    /// tension ensemble ([`crate::TensionProtocol`]) at this reduced tension and the same volume
+    /// has this state as its stationary point.
+    pub fn reduced_tension(&self) -> Result<f64, MinimizeError> {
+        let nu =
+            crate::tension_ensemble::fluid_area_multiplier(&self.problem, &self.outcome.state.x)?;
+        let area = self.problem.total_area_target();
+        Ok(nu * area / (4.0 * std::f64::consts::PI * self.problem.bending_modulus()))
+    }
+
     /// The fluid tension of the converged state along its branch ([`BranchTension`]):
     /// five re-convergences with `settings` (its saddle check is skipped: the states are
     /// continuations of a checked minimum) at relative fluid-area steps 0, ±h, ±2h with the

@@ -685,6 +685,9 @@ pub struct VesicleProblem {
     reference: Vec<Vector3<f64>>,
     parameters: Parameters,
     mode: StepMode,
+    /// The term τ·A\_fluid of the tension ensemble, which replaces the fluid-area
+    /// constraint ([`crate::TensionProblem`]); `None` in the v̄ ensemble.
+    fluid_tension: Option<usize>,
 }
 
 impl std::fmt::Debug for VesicleProblem {
@@ -724,6 +727,19 @@ impl VesicleProblem {
         p: &Parameters,
         reduced_volume: f64,
         mode: StepMode,
+    ) -> Result<Self, MinimizeError> {
+        Self::build(surface, reference, p, reduced_volume, mode, None)
+    }
+
+    /// As [`Self::with_step_mode`]; with `fluid_tension` = Some(τ) the fluid area is not held
+    /// but enters the energy as the term τ·A\_fluid (the tension ensemble).
+    pub(crate) fn build(
+        surface: &Surface,
+        reference: &[Vector3<f64>],
+        p: &Parameters,
+        reduced_volume: f64,
+        mode: StepMode,
+        fluid_tension: Option<f64>,
     ) -> Result<Self, MinimizeError> {
         if !(reduced_volume > 0.0 && reduced_volume <= 1.0) {
             return Err(MinimizeError::InvalidInput {
@@ -794,11 +810,14 @@ impl VesicleProblem {
         };
         let fa = FacetArea::new("fluid_area", n, &fluid).map_err(elastic_err)?;
         let fluid_area = fa.value(&x).map_err(elastic_err)?;
-        area_indices.push(problem.add_constraint(
-            "fluid_area",
-            Box::new(ElasticFunction::new(Arc::new(fa))?),
-            fluid_area,
-        )?);
+        let fa = Box::new(ElasticFunction::new(Arc::new(fa))?);
+        let fluid_tension = match fluid_tension {
+            Some(tension) => Some(problem.add_term("fluid tension", fa, tension)?),
+            None => {
+                area_indices.push(problem.add_constraint("fluid_area", fa, fluid_area)?);
+                None
+            }
+        };
         let total_area = solid_ref_area + fluid_area;
         let volume = EnclosedVolume::new(n, surface.triangles()).map_err(elastic_err)?;
         let v_target = reduced_volume * total_area.powf(1.5) / (36.0 * PI).sqrt();
@@ -869,6 +888,7 @@ impl VesicleProblem {
             reference: reference.to_vec(),
             parameters: *p,
             mode,
+            fluid_tension,
         })
     }
 
@@ -914,6 +934,19 @@ impl VesicleProblem {
     }
 
     fn in_space(&self, x: &[f64], mode: StepMode) -> Result<VesicleProblem, MinimizeError> {
+        let tension = self.fluid_tension.map(|k| self.problem.terms()[k].weight);
+        self.in_space_with(x, mode, tension)
+    }
+
+    /// The same mesh, reference, Y, A\_solid and V targets at `x` in step mode `mode`, the fluid
+    /// area held at this problem's target (`fluid_tension` None; a v̄-ensemble problem) or
+    /// free under the tension term τ·A\_fluid (Some(τ)).
+    pub(crate) fn in_space_with(
+        &self,
+        x: &[f64],
+        mode: StepMode,
+        fluid_tension: Option<f64>,
+    ) -> Result<VesicleProblem, MinimizeError> {
         let mut surface = self.surface.clone();
         let positions: Vec<Vector3<f64>> = x
             .chunks(3)
@@ -924,11 +957,20 @@ impl VesicleProblem {
             .map_err(|e| MinimizeError::Mesh {
                 reason: e.to_string(),
             })?;
-        let mut out = Self::with_step_mode(&surface, &self.reference, &self.parameters, 0.5, mode)?;
-        for &i in self.area_indices.iter().chain([&self.volume_index]) {
+        let p = &self.parameters;
+        let mut out = Self::build(&surface, &self.reference, p, 0.5, mode, fluid_tension)?;
+        let held = self.problem.constraints();
+        if self.strain.is_some() {
             out.problem
-                .set_target(i, self.problem.constraints()[i].target)?;
+                .set_target(out.area_indices[0], held[self.area_indices[0]].target)?;
         }
+        // A fluid area not held in one of the two stays at its value at `x`.
+        if self.fluid_tension.is_none() && fluid_tension.is_none() {
+            let target = held[self.fluid_area_index()].target;
+            out.problem.set_target(out.fluid_area_index(), target)?;
+        }
+        out.problem
+            .set_target(out.volume_index, held[self.volume_index].target)?;
         out.total_area = self.total_area;
         if let Some((idx, _)) = self.strain {
             out.set_young_modulus(self.problem.terms()[idx].weight)?;
@@ -1006,6 +1048,31 @@ impl VesicleProblem {
         self.problem.set_target(idx, fluid_area)?;
         self.total_area += fluid_area - old;
         Ok(())
+    }
+
+    /// The bending modulus B (the energy unit of the reports, 8πB).
+    pub fn bending_modulus(&self) -> f64 {
+        self.bending_modulus
+    }
+
+    /// The total area A\_solid + A\_fluid that v̄ refers to (the targets, in the v̄ ensemble).
+    pub fn total_area_target(&self) -> f64 {
+        self.total_area
+    }
+
+    /// The mesh the problem was built on (topology and vertex classes).
+    pub(crate) fn surface(&self) -> &Surface {
+        &self.surface
+    }
+
+    /// Index of the volume constraint (its multiplier ν\_V is minus the pressure difference).
+    pub(crate) fn volume_index(&self) -> usize {
+        self.volume_index
+    }
+
+    /// Index of the tension term τ·A\_fluid of a tension-ensemble problem.
+    pub(crate) fn fluid_tension_term(&self) -> Option<usize> {
+        self.fluid_tension
     }
 
     /// Number of area constraints (1 for a fluid vesicle, 2 with a solid).
@@ -1097,8 +1164,16 @@ impl VesicleProblem {
             .filter(|(_, c)| **c == VertexClass::SolidInterior)
             .map(|(d, _)| d)
             .sum();
+        // The elastic energy E: in the tension ensemble, all terms but τ·A_fluid.
+        let energy = match self.fluid_tension {
+            None => self.problem.energy(x),
+            Some(k) => (self.problem.terms().iter().enumerate())
+                .filter(|(i, _)| *i != k)
+                .map(|(_, t)| t.weight * t.function.value(x))
+                .sum(),
+        };
         Ok(VesicleReport {
-            energy_over_8pi_b: self.problem.energy(x) / eight_pi_b,
+            energy_over_8pi_b: energy / eight_pi_b,
             bending_fluid_over_8pi_b: fluid / eight_pi_b,
             bending_solid_over_8pi_b: solid / eight_pi_b,
             strain_over_8pi_b: strain / eight_pi_b,
