@@ -6,12 +6,31 @@
 //!
 //! `tensions` is a comma-separated list (default `1e3`); `v0` the reduced volume at the reference
 //! area, which fixes the held volume (default 0.995). `COLD=1` runs every tension cold;
-//! `VERBOSE=1` prints every iteration. Prints one line per tension: facets, iterations, seconds,
-//! the reached v̄, E/8πB, G/8πB, Δp R³/B, the full-space lowest eigenvalue and any fallback.
+//! `VERBOSE=1` prints every iteration. Prints one line per tension: facets, iterations, wall
+//! seconds, CPU seconds of the process (from /proc/self/stat, NaN elsewhere), the tension the
+//! continuation started from, the reached v̄, E/8πB, G/8πB, Δp R³/B, the full-space lowest
+//! eigenvalue and any fallback.
 
 use minimize::{
     relax_tension, relax_tension_from, Protocol, TensionProgress, TensionProtocol, TensionStart,
 };
+
+/// CPU seconds (user + system) of this process so far, from /proc/self/stat; NaN if unreadable.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the command name (which ends with ')'): utime and stime are the 12th and 13th.
+    let rest = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    match f.as_slice() {
+        [u, s] => (u + s) / 100.0,
+        _ => f64::NAN,
+    }
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -48,11 +67,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     println!("alpha {alpha} phi_s {phi_s} target facets {facets} t/R {t_over_r} v0 {v0}");
     println!(
-        "tension facets iterations seconds start_tension v E/8piB G/8piB pressure lowest fallback"
+        "tension facets iterations seconds cpu_seconds start_tension v E/8piB G/8piB pressure lowest fallback"
     );
     let mut previous = None;
     for &tension in &tensions {
         let protocol = TensionProtocol::new(volume.clone(), tension);
+        let cpu = cpu_seconds();
         let result = match (&previous, cold) {
             (Some(p), false) => {
                 relax_tension_from(&protocol, TensionStart::Tension(p), &mut observer)
@@ -63,10 +83,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(r) => {
                 let rep = &r.report;
                 println!(
-                    "{tension:e} {} {} {:.2} {:.4e} {:.9} {:.9} {:.6} {:.6e} {:?} {:?}",
+                    "{tension:e} {} {} {:.2} {:.2} {:.4e} {:.9} {:.9} {:.6} {:.6e} {:?} {:?}",
                     r.mesh.surface.n_facets(),
                     r.iterations,
                     r.seconds,
+                    cpu_seconds() - cpu,
                     r.start_reduced_tension,
                     rep.vesicle.reduced_volume,
                     rep.vesicle.energy_over_8pi_b,
