@@ -1032,7 +1032,8 @@ impl Relaxation {
     /// (`tension_ensemble::fluid_area_multiplier`; within about 10⁻⁶ of the solver's
     /// [`crate::State::multipliers`], and free of the stiff solid's residual forces), so that the
     /// tension ensemble ([`crate::TensionProtocol`]) at this reduced tension and the same volume
-    /// has this state as its stationary point.
+    /// has this state as its stationary point, exactly once the state is settled in its own
+    /// step frames ([`Relaxation::settle`]).
     pub fn reduced_tension(&self) -> Result<f64, MinimizeError> {
         let nu =
             crate::tension_ensemble::fluid_area_multiplier(&self.problem, &self.outcome.state.x)?;
