@@ -18,6 +18,8 @@ mod problem;
 mod protocol;
 mod richardson;
 mod solver;
+pub mod tension_ensemble;
+mod tension_protocol;
 pub mod vesicle;
 
 pub use error::MinimizeError;
@@ -37,6 +39,11 @@ pub use richardson::{richardson, Richardson};
 pub use solver::{
     Counts, FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, RestorationMetric,
     Settings, State, StepKind,
+};
+pub use tension_ensemble::{held_volume, tension_weight, TensionProblem, TensionReport};
+pub use tension_protocol::{
+    relax_tension, relax_tension_from, TensionProgress, TensionProtocol, TensionRelaxation,
+    TensionStart, TensionStep, SETTLE_RUNS,
 };
 pub use vesicle::{
     ElasticFunction, FoldGuard, NormalFrames, StepMode, VesicleProblem, VesicleReport,
