@@ -69,7 +69,7 @@ pub enum ElasticError {
     },
     /// Running or parsing Surface Evolver failed.
     #[error("Surface Evolver cross-check failed: {0}")]
-    Evolver(String),
+    Evolver(#[from] crate::evolver::EvolverError),
 }
 
 /// Shorthand for results in this crate.

@@ -60,7 +60,8 @@
 //!   [`Parameters`] in reduced units;
 //! * [`diagnostics`] — Gaussian curvature by vertex class, energy split (fluid bending, solid
 //!   bending, strain, line), per-vertex densities for VTK;
-//! * [`evolver`] — the Surface Evolver cross-check ([`evolver::compare`],
+//! * [`evolver`] — the Surface Evolver driver used by every comparison ([`evolver::Evolver`],
+//!   [`evolver::parse`]) and the cross-check ([`evolver::compare()`],
 //!   [`evolver::standard_report`] for `cargo xtask compare-evolver`).
 //!
 //! # Threads and exactness

@@ -1,5 +1,5 @@
-//! A fluid vesicle at v̄ = 0.9 against Surface Evolver on the same mesh (issue 6, acceptance
-//! item 1: "its energy agrees with Surface Evolver run on the same mesh to 0.5%").
+//! A fluid vesicle at v̄ = 0.9 against Surface Evolver on the same mesh: the energy
+//! agrees with Surface Evolver's run on the same mesh to 0.5%.
 //!
 //! Both programs start from the same prolate icosphere(3) (1280 facets, the start of
 //! `minimize/tests/vesicle.rs`) and minimise the same function: star_perp bending with B = 1
@@ -14,11 +14,11 @@ mod common;
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
-use std::io::Read as _;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
+use common::WorkDir;
+use elastic::evolver::{parse, Evolver, EvolverError, Job};
 use mesh::io::FeOptions;
 use minimize::{Minimizer, Settings, StepMode, VesicleProblem};
 
@@ -29,8 +29,8 @@ const EVOLVER_BUDGET: usize = 200;
 /// Evolver stops when one iteration changes the energy by less than this (absolute; Evolver's
 /// energy is E/(2B) ≈ 15 here).
 const EVOLVER_ENERGY_CHANGE: f64 = 1e-12;
-/// Wall-clock budget of one Evolver run.
-const EVOLVER_TIMEOUT: Duration = Duration::from_secs(45);
+/// CPU-time budget of one Evolver run.
+const EVOLVER_BUDGET_CPU: Duration = Duration::from_secs(45);
 
 /// The extents of the flat coordinates `x` along x, y and z, sorted.
 fn extents(x: &[f64]) -> [f64; 3] {
@@ -41,25 +41,6 @@ fn extents(x: &[f64]) -> [f64; 3] {
     }
     e.sort_by(f64::total_cmp);
     e
-}
-
-/// A scratch directory removed when the test ends, passed or failed.
-struct WorkDir(PathBuf);
-
-impl WorkDir {
-    fn new(name: &str) -> Self {
-        let d = std::env::temp_dir().join(format!("fluid-evolver-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        Self(d)
-    }
-}
-
-impl Drop for WorkDir {
-    fn drop(&mut self) {
-        if std::env::var_os("FLUID_EVOLVER_KEEP").is_none() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
 }
 
 /// The Surface Evolver datafile of `surface` at the flat coordinates `x`: Evolver's
@@ -160,105 +141,49 @@ struct EvolverRun {
     negative_eigenvalues: Option<usize>,
 }
 
-/// Runs `exe -x -f script datafile` in `dir` with a wall-clock budget (the pattern of
-/// `xtask/src/evolver_relax.rs`) and parses its machine-readable lines.
-fn run_evolver(exe: &Path, dir: &Path, fe: &str, script: &str) -> Result<EvolverRun, String> {
-    let fe_path = dir.join("vesicle.fe");
-    let cmd_path = dir.join("script.cmd");
-    let log_path = dir.join("evolver.log");
-    std::fs::write(&fe_path, fe).map_err(|e| format!("{}: {e}", fe_path.display()))?;
-    std::fs::write(&cmd_path, script).map_err(|e| format!("{}: {e}", cmd_path.display()))?;
-    let log = std::fs::File::create(&log_path).map_err(|e| e.to_string())?;
-    let err = log.try_clone().map_err(|e| e.to_string())?;
-    let t0 = Instant::now();
-    let mut child = Command::new(exe)
-        .arg("-x")
-        .arg("-f")
-        .arg(&cmd_path)
-        .arg(&fe_path)
-        .stdin(Stdio::null())
-        .stdout(log)
-        .stderr(err)
-        .spawn()
-        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    loop {
-        if child.try_wait().map_err(|e| e.to_string())?.is_some() {
-            break;
-        }
-        if t0.elapsed() > EVOLVER_TIMEOUT {
-            // Our own child, by its handle.
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(format!("timeout after {EVOLVER_TIMEOUT:?}"));
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let seconds = t0.elapsed().as_secs_f64();
-    let mut text = String::new();
-    std::fs::File::open(&log_path)
-        .and_then(|mut f| f.read_to_string(&mut text))
-        .map_err(|e| e.to_string())?;
-    let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
-    let (mut fin, mut cons, mut clock) = (None, None, f64::NAN);
-    let mut vertices: Vec<Option<[f64; 3]>> = Vec::new();
-    let mut warnings = 0;
-    let mut negative_eigenvalues = None;
-    for line in text.lines() {
-        if line.contains("WARNING") || line.contains("ERROR") {
-            warnings += 1;
-        }
-        match line.split_whitespace().collect::<Vec<_>>().as_slice() {
-            ["FINAL", e, de, k] => fin = Some((num(e), num(de), k.parse().unwrap_or(0))),
-            ["CONSTRAINTS", a, v] => cons = Some((num(a), num(v))),
-            ["CLOCK", c] => clock = num(c),
-            ["Eigencounts:", below, "<,", ..] => negative_eigenvalues = below.parse().ok(),
-            ["VERTEX", id, x, y, z] => {
-                let id: usize = id.parse().map_err(|_| format!("bad vertex `{line}`"))?;
-                if id == 0 {
-                    return Err(format!("vertex id 0 in `{line}`"));
-                }
-                if vertices.len() < id {
-                    vertices.resize(id, None);
-                }
-                vertices[id - 1] = Some([num(x), num(y), num(z)]);
-            }
-            _ => {}
-        }
-    }
-    let tail = || text.lines().rev().take(20).collect::<Vec<_>>().join(" | ");
-    let (energy, last_change, iterations) =
-        fin.ok_or_else(|| format!("no FINAL line; log tail: {}", tail()))?;
-    let (area, volume) = cons.ok_or_else(|| format!("no CONSTRAINTS line; {}", tail()))?;
-    let positions = vertices
-        .into_iter()
-        .collect::<Option<Vec<_>>>()
-        .ok_or("a vertex was not printed")?
-        .concat();
+/// Runs `datafile` with `script` through the shared driver in `dir` with a CPU-time budget and
+/// reads its machine-readable lines.
+fn run_evolver(
+    evolver: &Evolver,
+    dir: &Path,
+    datafile: &str,
+    script: &str,
+) -> Result<EvolverRun, EvolverError> {
+    let out = evolver.run(&Job {
+        dir,
+        datafile,
+        script,
+        cpu_budget: Some(EVOLVER_BUDGET_CPU),
+    })?;
+    let text = &out.text;
+    let fin = parse::last_numbers(text, &["FINAL"], 3)?;
+    let cons = parse::last_numbers(text, &["CONSTRAINTS"], 2)?;
+    let positions = parse::vertex_rows(text, &["VERTEX"])?.concat();
     Ok(EvolverRun {
-        energy,
-        last_change,
-        iterations,
-        area,
-        volume,
-        cpu_seconds: clock,
-        seconds,
+        energy: fin[0],
+        last_change: fin[1],
+        iterations: fin[2] as usize,
+        area: cons[0],
+        volume: cons[1],
+        cpu_seconds: parse::last_numbers(text, &["CLOCK"], 1)?[0],
+        seconds: out.seconds,
         positions,
-        warnings,
-        negative_eigenvalues,
+        warnings: parse::count_warnings(text),
+        negative_eigenvalues: parse::negative_eigenvalues(text),
     })
 }
 
-/// Issue 6, acceptance item 1: at v̄ = 0.9 our converged E/(8πB) (Newton step < 1e-9, SI
+/// At v̄ = 0.9 our converged E/(8πB) (Newton step < 1e-9, SI
 /// section 4) and Surface Evolver's on the same 1280-facet start mesh, the same function and
 /// the same constraints agree to 0.5%.
 #[test]
 fn fluid_vesicle_at_reduced_volume_0p9_agrees_with_surface_evolver() {
-    let Some(exe) = elastic::evolver::evolver_executable() else {
-        match std::env::var_os("EVOLVER") {
-            Some(p) => println!("SKIPPED: EVOLVER = {} is not a file", p.to_string_lossy()),
-            None => println!("SKIPPED: evolver-nox-d not found on PATH (set EVOLVER=/path/to/evolver to run this check)"),
+    let evolver = match Evolver::find() {
+        Ok(evolver) => evolver,
+        Err(e) => {
+            println!("SKIPPED: {e}");
+            return;
         }
-        return;
     };
     let surface = common::prolate_start(3);
     let params = elastic::Parameters::default();
@@ -296,19 +221,19 @@ fn fluid_vesicle_at_reduced_volume_0p9_agrees_with_surface_evolver() {
     let ours = v.report(&out.state.x).unwrap();
 
     // Evolver, from the same start.
-    let dir = WorkDir::new("relax");
+    let dir = WorkDir::new("fluid-evolver-relax");
     let ev = run_evolver(
-        &exe,
-        &dir.0,
+        &evolver,
+        dir.path(),
         &datafile(&surface, &x0, area, volume),
         &relax_script(),
     )
     .unwrap();
     // Evolver at our minimum, nothing moved: the same function on the same positions.
-    let dir_eval = WorkDir::new("evaluate");
+    let dir_eval = WorkDir::new("fluid-evolver-evaluate");
     let at_ours = run_evolver(
-        &exe,
-        &dir_eval.0,
+        &evolver,
+        dir_eval.path(),
         &datafile(&surface, &out.state.x, area, volume),
         &evaluate_script(),
     )
@@ -397,7 +322,7 @@ fn fluid_vesicle_at_reduced_volume_0p9_agrees_with_surface_evolver() {
         );
     }
     assert!(ours_ext[2] > 1.3 * ours_ext[1], "not prolate: {ours_ext:?}");
-    // Issue 6: the energies agree to 0.5%.
+    // The energies agree to 0.5%.
     assert!(
         rel < 5e-3,
         "ours {} vs Evolver {ev_over}",

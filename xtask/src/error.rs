@@ -43,6 +43,9 @@ pub enum XtaskError {
     /// A computation in the phase layer failed.
     #[error(transparent)]
     Phase(#[from] phase::PhaseError),
+    /// Surface Evolver could not be found, run or read.
+    #[error("Surface Evolver: {0}")]
+    Evolver(#[from] elastic::evolver::EvolverError),
 }
 
 impl XtaskError {
@@ -50,7 +53,10 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Schema { .. } | XtaskError::Invalid { .. } | XtaskError::Usage(_) => 2,
-            XtaskError::Io { .. } | XtaskError::Phase(_) | XtaskError::Compute(_) => 1,
+            XtaskError::Io { .. }
+            | XtaskError::Phase(_)
+            | XtaskError::Compute(_)
+            | XtaskError::Evolver(_) => 1,
         }
     }
 }

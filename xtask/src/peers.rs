@@ -146,8 +146,10 @@ pub fn evolver_table(out: &Path) -> Result<Option<String>, XtaskError> {
     })?;
     eprintln!("[compare-evolver] icosphere and perturbed composite vesicle");
     let start = Instant::now();
-    let table = elastic::evolver::standard_report(&work)
-        .map_err(|e| XtaskError::Compute(format!("Surface Evolver comparison: {e}")))?;
+    let table = elastic::evolver::standard_report(&work).map_err(|e| match e {
+        elastic::ElasticError::Evolver(e) => XtaskError::Evolver(e),
+        other => XtaskError::Compute(format!("Surface Evolver comparison: {other}")),
+    })?;
     Ok(table.map(|t| {
         format!(
             "# Energies and gradients: ours against Surface Evolver on identical meshes\n\n{t}\n\nRun time of the \

@@ -1,6 +1,6 @@
 //! `cargo xtask compare-minimizer --points smoke [--cross-start]` as a user runs it: our minimiser and
 //! Surface Evolver on one small composite vesicle (α = 1, φs = 0.08, v̄ = 0.985, t/R = 10⁻³, 1584
-//! facets; issue 6, "an xtask command runs both and records the table in a report"), and each from
+//! facets: one command runs both and records the table in a report), and each from
 //! the other's final state.
 
 mod common;
@@ -67,7 +67,8 @@ fn smoke_point_has_both_programs_energies() {
         .unwrap()
         .unwrap()
         .path();
-    for f in ["start.fe", "relax.cmd", "evolver.log"] {
+    use elastic::evolver::driver::{DATAFILE, LOG, SCRIPT};
+    for f in [DATAFILE, SCRIPT, LOG] {
         assert!(point.join(f).is_file(), "{f}");
     }
     for e in std::fs::read_dir(&dir).unwrap() {
@@ -79,7 +80,7 @@ fn smoke_point_has_both_programs_energies() {
 /// `--cross-start` on the smoke point (about 20 s): Surface Evolver's final stage from our minimum
 /// starts at our energy (same functional, paper eqs M2–M3) and cannot lower it by more than the
 /// discretisation's rounding (6.9·10⁻⁷ measured); our final stage from Evolver's final state descends
-/// from Evolver's energy and converges to the 10⁻⁹ step (issue 6, item 2).
+/// from Evolver's energy and converges to the 10⁻⁹ step.
 #[test]
 fn smoke_point_cross_starts() {
     if elastic::evolver::evolver_executable().is_none() {

@@ -10,3 +10,33 @@ pub fn prolate_start(subdivisions: u32) -> mesh::Surface {
     }
     surface
 }
+
+/// A scratch directory under the system's temporary folder, removed when the test ends, passed or
+/// failed (kept when `KEEP_TEST_DIRS` is set, for inspection).
+// Each test file is its own crate: the files that run no external program leave this unused.
+#[allow(dead_code)]
+pub struct WorkDir(std::path::PathBuf);
+
+#[allow(dead_code)]
+impl WorkDir {
+    /// `TMP/<name>-<pid>`, created empty.
+    pub fn new(name: &str) -> Self {
+        let d = std::env::temp_dir().join(format!("{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        Self(d)
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for WorkDir {
+    fn drop(&mut self) {
+        if std::env::var_os("KEEP_TEST_DIRS").is_none() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}

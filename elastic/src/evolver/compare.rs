@@ -1,17 +1,20 @@
-//! Cross-check with Surface Evolver on identical meshes (issue 5, item 7).
+//! Cross-check with Surface Evolver on identical meshes.
 //!
 //! [`compare`] writes the mesh as a Surface Evolver datafile with the same quantities
 //! (`star_perp_sq_mean_curvature`, `linear_elastic` with the form factors of our flat reference,
-//! `facet_area` on the solid and on the fluid facets, `facet_volume`), runs `evolver-nox-d` in
-//! batch mode, reads back each quantity's value and its gradient (`v_force` after a zero-scale
-//! `g` step, one quantity switched on at a time) and tabulates both programs' numbers
-//! ([`Comparison::to_markdown`]). Our bending energy is `2B ×` Surface Evolver's
+//! `facet_area` on the solid and on the fluid facets, `facet_volume`), runs it in batch mode
+//! through the [`driver`](super::driver), reads back each quantity's value and its gradient
+//! (`v_force` after a zero-scale `g` step, one quantity switched on at a time) and tabulates both
+//! programs' numbers ([`Comparison::to_markdown`]). Our bending energy is `2B ×` Surface Evolver's
 //! `star_perp_sq_mean_curvature` (see the crate docs); the table applies that factor.
 //!
 //! The datafile is written by `mesh`'s [`write_fe`](mesh::io::write_fe) with our quantity
 //! declarations; the commands go in a separate `-f` script.
 
-use crate::error::{ElasticError, Result};
+use super::driver::{Evolver, Job};
+use super::error::EvolverError;
+use super::parse;
+use crate::error::Result;
 use crate::kernels::star::StarKind;
 use crate::{flatten, Functional, Model, Parameters};
 use mesh::io::FeOptions;
@@ -19,20 +22,11 @@ use mesh::Surface;
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 /// The Surface Evolver executable used by [`compare`]: `$EVOLVER` if set, else `evolver-nox-d`
-/// found on `PATH`. `None` when neither exists.
+/// found on `PATH` ([`Evolver::find`]). `None` when neither exists.
 pub fn evolver_executable() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("EVOLVER") {
-        let p = PathBuf::from(p);
-        return p.is_file().then_some(p);
-    }
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join("evolver-nox-d"))
-            .find(|p| p.is_file())
-    })
+    Evolver::find().ok().map(|ev| ev.exe)
 }
 
 /// One row of the comparison: a quantity's value and gradient in both programs.
@@ -135,8 +129,8 @@ pub fn datafile(surface: &Surface, reference: &[Vector3<f64>], p: &Parameters) -
     };
     let mut out = Vec::new();
     mesh::io::write_fe(&mut out, surface, Some(reference), &options)
-        .map_err(|e| ElasticError::Evolver(format!("writing the datafile: {e}")))?;
-    String::from_utf8(out).map_err(|e| ElasticError::Evolver(e.to_string()))
+        .map_err(|e| EvolverError::Datafile(e.to_string()))?;
+    String::from_utf8(out).map_err(|e| EvolverError::Datafile(e.to_string()).into())
 }
 
 /// The batch commands: no facet tension, no volume constraint (so that `v_force` is the bare
@@ -161,35 +155,6 @@ pub fn commands(p: &Parameters) -> String {
     s
 }
 
-/// Run Surface Evolver on `datafile` with `commands` in `dir` and return its standard output.
-fn run(exe: &Path, dir: &Path, datafile: &str, commands: &str) -> Result<String> {
-    let io = |what: &str, e: std::io::Error| ElasticError::Evolver(format!("{what}: {e}"));
-    std::fs::create_dir_all(dir).map_err(|e| io(&format!("cannot create {}", dir.display()), e))?;
-    let fe = dir.join("compare.fe");
-    let cmd = dir.join("compare.cmd");
-    std::fs::write(&fe, datafile).map_err(|e| io(&format!("cannot write {}", fe.display()), e))?;
-    std::fs::write(&cmd, commands)
-        .map_err(|e| io(&format!("cannot write {}", cmd.display()), e))?;
-    let out = Command::new(exe)
-        .arg("-x")
-        .arg("-f")
-        .arg(&cmd)
-        .arg(&fe)
-        .stdin(Stdio::null())
-        .output()
-        .map_err(|e| io(&format!("cannot run {}", exe.display()), e))?;
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    if !stdout.contains("VALUE") {
-        return Err(ElasticError::Evolver(format!(
-            "{} printed no values (exit {:?}); stderr: {}",
-            exe.display(),
-            out.status.code(),
-            String::from_utf8_lossy(&out.stderr)
-        )));
-    }
-    Ok(stdout)
-}
-
 /// Compare our energies, constraint values and gradients with Surface Evolver's on `surface`
 /// at its current positions, the solid's reference shape being `reference` (see [`Model::new`]).
 /// `work_dir` receives the datafile. Only the star_perp bending discretisation exists in both
@@ -210,7 +175,18 @@ pub fn compare(
     let x = flatten(surface.positions());
     let n = surface.n_vertices();
     let text = datafile(surface, reference, &params)?;
-    let stdout = run(exe, work_dir, &text, &commands(&params))?;
+    let evolver = Evolver {
+        exe: exe.to_path_buf(),
+    };
+    let script = commands(&params);
+    let stdout = evolver
+        .run(&Job {
+            dir: work_dir,
+            datafile: &text,
+            script: &script,
+            cpu_budget: None,
+        })?
+        .text;
     let ours: [&dyn Functional; 5] = [
         model.bending.as_ref(),
         model.strain.as_ref(),
@@ -220,32 +196,17 @@ pub fn compare(
     ];
     let mut rows = Vec::new();
     for ((name, q, method, factor), f) in quantities(&params).into_iter().zip(ours) {
-        let mut value = None;
-        let mut grad = vec![f64::NAN; 3 * n];
-        for line in stdout.lines() {
-            let w: Vec<&str> = line.split_whitespace().collect();
-            match w.as_slice() {
-                ["VALUE", tag, v] if *tag == q => value = v.parse::<f64>().ok(),
-                ["FORCE", tag, id, fx, fy, fz] if *tag == q => {
-                    let id: usize = id
-                        .parse()
-                        .map_err(|_| ElasticError::Evolver(format!("bad vertex id in `{line}`")))?;
-                    if id == 0 || id > n {
-                        return Err(ElasticError::Evolver(format!(
-                            "vertex id {id} out of range in `{line}`"
-                        )));
-                    }
-                    for (k, c) in [fx, fy, fz].iter().enumerate() {
-                        // v_force is minus the gradient
-                        grad[3 * (id - 1) + k] = -c.parse::<f64>().unwrap_or(f64::NAN) * factor;
-                    }
-                }
-                _ => {}
+        let evolver = parse::last_numbers(&stdout, &["VALUE", q], 1)?[0] * factor;
+        let forces = parse::vertex_rows(&stdout, &["FORCE", q])?;
+        if forces.len() != n {
+            return Err(EvolverError::Parse {
+                expected: format!("`FORCE {q}` lines for the {n} vertices"),
+                found: format!("lines for {}", forces.len()),
             }
+            .into());
         }
-        let evolver = value
-            .ok_or_else(|| ElasticError::Evolver(format!("no value printed for `{q}`")))?
-            * factor;
+        // v_force is minus the gradient.
+        let grad: Vec<f64> = forces.iter().flatten().map(|f| -f * factor).collect();
         let mut g = vec![0.0; 3 * n];
         let value = f.value_gradient(&x, &mut g)?;
         let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -290,7 +251,7 @@ fn jiggle(surface: &Surface, amplitude: f64, seed: u64) -> Result<Surface> {
         .collect();
     let mut s = surface.clone();
     s.set_positions(&pos)
-        .map_err(|e| ElasticError::Evolver(format!("perturbed mesh: {e}")))?;
+        .map_err(|e| EvolverError::Datafile(format!("perturbed mesh: {e}")))?;
     Ok(s)
 }
 
@@ -303,7 +264,7 @@ pub fn standard_report(work_dir: &Path) -> Result<Option<String>> {
         return Ok(None);
     };
     let p = Parameters::default();
-    let sphere = mesh::icosphere(3).map_err(|e| ElasticError::Evolver(e.to_string()))?;
+    let sphere = mesh::icosphere(3).map_err(|e| EvolverError::Datafile(e.to_string()))?;
     let mut out = String::new();
     let c = compare(
         &sphere,
@@ -315,7 +276,7 @@ pub fn standard_report(work_dir: &Path) -> Result<Option<String>> {
     )?;
     out.push_str(&c.to_markdown());
     let composite = mesh::composite_vesicle(&mesh::CompositeSpec::new(2.1, 0.04, 2000))
-        .map_err(|e| ElasticError::Evolver(e.to_string()))?;
+        .map_err(|e| EvolverError::Datafile(e.to_string()))?;
     let s = jiggle(&composite.surface, 0.2 * composite.outline_edge, 17)?;
     let c = compare(
         &s,

@@ -1,0 +1,158 @@
+//! `cargo xtask compare-minimizer`: the options and the run over a point set.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::cross::cross_point;
+use super::parse::EvolverRun;
+use super::points::{points, PointSet, SharedStart};
+use super::runs::{compare_on, OursRun, Row};
+use super::scripts::EvolverProtocol;
+use super::tables::{cross_to_csv, cross_to_markdown, to_csv, to_markdown};
+use crate::{
+    error::XtaskError,
+    output::{prepare_dir, write_atomic},
+};
+
+/// Runs the points of `set`, writes `out/minimizer_vs_evolver.{md,csv}` (rewritten after every point,
+/// so an interrupted run keeps the rows done) and returns the markdown; `Ok(None)` when Surface
+/// Evolver is not installed (see [`elastic::evolver::evolver_executable`]). With `cross_start`, each
+/// point is followed by both cross-starts ([`cross_point`]), written to
+/// `out/minimizer_cross_start.{md,csv}` and appended to the returned markdown.
+pub fn minimizer_table(
+    out: &Path,
+    points_set: PointSet,
+    cross_start: bool,
+) -> Result<Option<String>, XtaskError> {
+    let Some(exe) = elastic::evolver::evolver_executable() else {
+        return Ok(None);
+    };
+    prepare_dir(out)?;
+    let protocol = match points_set {
+        PointSet::Smoke => EvolverProtocol {
+            final_newton: 30,
+            timeout: Duration::from_secs(60),
+            ..EvolverProtocol::default()
+        },
+        _ => EvolverProtocol::default(),
+    };
+    let work = out.join("minimizer_vs_evolver");
+    let pts = points(points_set);
+    let mut rows = Vec::new();
+    let mut cross_rows = Vec::new();
+    let mut md = String::new();
+    let mut cross_md = String::new();
+    for (i, p) in pts.iter().enumerate() {
+        eprintln!(
+            "[compare-minimizer] point {}/{}: α = {}, φs = {}, v̄ = {}, t/R = {:e}, target {}",
+            i + 1,
+            pts.len(),
+            p.alpha,
+            p.phi_s,
+            p.reduced_volume,
+            p.thickness_over_radius,
+            p.target_facets
+        );
+        let shared = SharedStart::new(p)?;
+        let row = compare_on(p, &shared, &exe, &protocol, &work)?;
+        let positions = cross_start.then(|| row.clone());
+        rows.push(Row {
+            ours: OursRun {
+                positions: None,
+                ..row.ours
+            },
+            evolver: EvolverRun {
+                positions: None,
+                ..row.evolver
+            },
+            ..row
+        });
+        md = to_markdown(&rows, &protocol, points_set);
+        write_atomic(&out.join("minimizer_vs_evolver.md"), md.as_bytes())?;
+        write_atomic(
+            &out.join("minimizer_vs_evolver.csv"),
+            to_csv(&rows).as_bytes(),
+        )?;
+        if let Some(row) = positions {
+            cross_rows.push(cross_point(p, &shared, row, &exe, &protocol, &work)?);
+            cross_md = cross_to_markdown(&cross_rows, &protocol, points_set);
+            write_atomic(&out.join("minimizer_cross_start.md"), cross_md.as_bytes())?;
+            write_atomic(
+                &out.join("minimizer_cross_start.csv"),
+                cross_to_csv(&cross_rows).as_bytes(),
+            )?;
+        }
+    }
+    if cross_start {
+        md.push('\n');
+        md.push_str(&cross_md);
+    }
+    Ok(Some(md))
+}
+
+/// Command-line options of `compare-minimizer`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Output folder (default `figures`).
+    pub out: PathBuf,
+    /// Point set (default `quick`).
+    pub points: PointSet,
+    /// Run both cross-starts after each point (`--cross-start`; default off).
+    pub cross_start: bool,
+}
+
+impl Options {
+    /// Parses `[--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`.
+    pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
+        let mut o = Self {
+            out: PathBuf::from("figures"),
+            points: PointSet::Quick,
+            cross_start: false,
+        };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            let mut value = |flag: &str| {
+                it.next()
+                    .ok_or_else(|| XtaskError::Usage(format!("`{flag}` needs a value")))
+            };
+            match a.as_str() {
+                "--out" => o.out = PathBuf::from(value("--out")?),
+                "--points" => o.points = PointSet::parse(value("--points")?)?,
+                "--cross-start" => o.cross_start = true,
+                other => {
+                    return Err(XtaskError::Usage(format!(
+                        "unknown option `{other}` for `compare-minimizer`: expected `--out DIR`, \
+`--points quick|paper|smoke|converged` or `--cross-start`"
+                    )))
+                }
+            }
+        }
+        Ok(o)
+    }
+}
+
+/// `cargo xtask compare-minimizer`.
+pub fn compare_minimizer(args: &[String]) -> Result<(), XtaskError> {
+    let o = Options::parse(args)?;
+    let start = Instant::now();
+    match minimizer_table(&o.out, o.points, o.cross_start)? {
+        Some(md) => {
+            println!("{md}");
+            eprintln!(
+                "wrote {}/minimizer_vs_evolver.{{md,csv}}{} in {:.1} s",
+                o.out.display(),
+                if o.cross_start {
+                    " and minimizer_cross_start.{md,csv}"
+                } else {
+                    ""
+                },
+                start.elapsed().as_secs_f64()
+            );
+            Ok(())
+        }
+        None => Err(XtaskError::Compute(
+            "Surface Evolver not found: install `evolver-nox-d` on PATH or set EVOLVER to its path"
+                .into(),
+        )),
+    }
+}
