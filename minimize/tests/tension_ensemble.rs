@@ -139,14 +139,38 @@ fn fluid_sphere_under_tension_obeys_laplace() {
 }
 
 #[test]
+fn reduced_tension_is_minus_the_area_derivative_of_the_energy() {
+    // The units and sign of `Relaxation::reduced_tension` (τR²/B = ν A/4πB, τ = −∂E/∂A_fluid at
+    // fixed V and A_solid) against the branch's own Legendre transform: re-converged energies
+    // at A_fluid (1 ± h), (1 ± 2h), Richardson-extrapolated (`fluid_tension_along_branch`,
+    // in units B = 1 and the mesh's lengths, 4π against A = A₀ here).
+    let (volume, mut r) = relaxed(1.0, 0.08, 0.99);
+    r.settle(&volume.settings).unwrap();
+    let reduced = r.reduced_tension().unwrap();
+    let area = r.problem.total_area_target();
+    let branch = r
+        .fluid_tension_along_branch(&volume.settings, 5e-5)
+        .unwrap();
+    let from_branch = branch.tension * area / (4.0 * PI);
+    // Measured: 11.9408186 and 11.9408201 (1.2e-7 relative; the differences' own truncation
+    // estimate, 2.7e-3, is a loose bound).
+    assert!(
+        (reduced - from_branch).abs() < 1e-5 * reduced.abs(),
+        "τR²/B {reduced} from the multiplier, {from_branch} from −∂E/∂A (estimate {:e})",
+        branch.error_estimate
+    );
+    assert!(reduced > 0.0, "{reduced}");
+}
+
+#[test]
 fn a_state_at_one_tension_starts_the_run_at_another() {
     // Mesh continuation in tension: the state at τ₁ (itself warm-started from the v̄
     // ensemble) starts the run at τ₂ = 2τ₁ at full stiffness, without the cold protocol; the
     // state at τ₂ then brings the run back to τ₁ and finds the first state again, up to
     // the path-dependent tangential spacing of the fluid vertices (normal-only steps, no
     // re-averaging; measured: E 4.0e-5 and v̄ 1.7e-5 relative, against a discretisation error
-    // of about 10⁻³). A higher tension
-    // pulls the membrane in: less area, higher v̄, higher E on this branch.
+    // of about 10⁻³). A higher tension pulls the membrane in: less area, higher v̄, higher E
+    // on this branch.
     let (volume, mut r) = relaxed(1.0, 0.08, 0.99);
     r.settle(&volume.settings).unwrap();
     let t1 = r.reduced_tension().unwrap();
