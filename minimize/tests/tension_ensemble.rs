@@ -3,6 +3,7 @@
 //! (Laplace's law), continuation in tension and its fallback, and bad input.
 
 use std::f64::consts::PI;
+use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use minimize::{
     relax_composite, relax_tension, relax_tension_from, MinimizeError, Minimizer, Protocol,
@@ -18,6 +19,20 @@ fn relaxed(alpha: f64, phi_s: f64, v: f64) -> (Protocol, Relaxation) {
     let protocol = Protocol::new(spec, 1e-3, 0.4, v);
     let r = relax_composite(&protocol, &mut |_| {}).unwrap();
     (protocol, r)
+}
+
+/// The settled v̄-ensemble minimum at α = 1, φs = 0.08, v̄ = 0.99 (τR²/B = 11.94), relaxed once
+/// for the tests that share it.
+fn shared() -> MutexGuard<'static, (Protocol, Relaxation)> {
+    static STATE: OnceLock<Mutex<(Protocol, Relaxation)>> = OnceLock::new();
+    let state = STATE.get_or_init(|| {
+        let (volume, mut r) = relaxed(1.0, 0.08, 0.99);
+        r.settle(&volume.settings).unwrap();
+        Mutex::new((volume, r))
+    });
+    state
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -144,8 +159,8 @@ fn reduced_tension_is_minus_the_area_derivative_of_the_energy() {
     // fixed V and A_solid) against the branch's own Legendre transform: re-converged energies
     // at A_fluid (1 ± h), (1 ± 2h), Richardson-extrapolated (`fluid_tension_along_branch`,
     // in units B = 1 and the mesh's lengths, 4π against A = A₀ here).
-    let (volume, mut r) = relaxed(1.0, 0.08, 0.99);
-    r.settle(&volume.settings).unwrap();
+    let mut guard = shared();
+    let (volume, r) = &mut *guard;
     let reduced = r.reduced_tension().unwrap();
     let area = r.problem.total_area_target();
     let branch = r
@@ -171,11 +186,11 @@ fn a_state_at_one_tension_starts_the_run_at_another() {
     // re-averaging; measured: E 4.0e-5 and v̄ 1.7e-5 relative, against a discretisation error
     // of about 10⁻³). A higher tension pulls the membrane in: less area, higher v̄, higher E
     // on this branch.
-    let (volume, mut r) = relaxed(1.0, 0.08, 0.99);
-    r.settle(&volume.settings).unwrap();
+    let guard = shared();
+    let (volume, r) = &*guard;
     let t1 = r.reduced_tension().unwrap();
     let at = |t| TensionProtocol::new(volume.clone(), t);
-    let first = relax_tension_from(&at(t1), TensionStart::Volume(&r), &mut |_| {}).unwrap();
+    let first = relax_tension_from(&at(t1), TensionStart::Volume(r), &mut |_| {}).unwrap();
     let second =
         relax_tension_from(&at(2.0 * t1), TensionStart::Tension(&first), &mut |_| {}).unwrap();
     assert!(second.warm_start_fallback.is_none());
@@ -217,7 +232,8 @@ fn a_failed_warm_start_falls_back_to_the_cold_protocol() {
 
 #[test]
 fn bad_tension_inputs_are_typed_errors() {
-    let (volume, r) = relaxed(1.0, 0.08, 0.99);
+    let guard = shared();
+    let (volume, r) = &*guard;
     let e =
         relax_tension(&TensionProtocol::new(volume.clone(), f64::NAN), &mut |_| {}).unwrap_err();
     assert!(
@@ -235,9 +251,9 @@ fn bad_tension_inputs_are_typed_errors() {
     let e = relax_tension(&p, &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("min_step_fraction"), "{e}");
     // A warm start on another mesh.
-    let mut other = TensionProtocol::new(volume, 10.0);
+    let mut other = TensionProtocol::new(volume.clone(), 10.0);
     other.volume.spec = mesh::CompositeSpec::new(2.1, 0.08, FACETS);
-    let e = relax_tension_from(&other, TensionStart::Volume(&r), &mut |_| {}).unwrap_err();
+    let e = relax_tension_from(&other, TensionStart::Volume(r), &mut |_| {}).unwrap_err();
     assert!(
         matches!(
             e,
