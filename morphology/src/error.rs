@@ -23,6 +23,35 @@ pub enum MorphologyError {
         /// What is wrong (line number where it applies).
         message: String,
     },
+    /// An output file exists and was not made by this sweep (its header is not ours): it is left untouched.
+    #[error("{path}: {message}")]
+    ForeignFile {
+        /// The file.
+        path: String,
+        /// What was found and what to do.
+        message: String,
+    },
+    /// Another process is writing the same results file.
+    #[error(
+        "{path}: another run is writing this file{} (lock `{lock}`); wait for it to end or choose another output file",
+        holder.map_or(String::new(), |p| format!(" (process {p})"))
+    )]
+    Locked {
+        /// The results file.
+        path: String,
+        /// The lock file.
+        lock: String,
+        /// The process id recorded by the holder, if it could be read.
+        holder: Option<u32>,
+    },
+}
+
+impl MorphologyError {
+    /// Whether the error is a refusal to use an output file (another program's file, or one another run holds)
+    /// rather than a failure while reading or computing.
+    pub fn is_refusal(&self) -> bool {
+        matches!(self, Self::ForeignFile { .. } | Self::Locked { .. })
+    }
 }
 
 /// Result alias.

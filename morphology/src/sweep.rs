@@ -4,21 +4,31 @@
 //! v̄ so that every point can start from the previous one's relaxed state (continuation). Chains run in parallel
 //! (rayon); the points of one chain run in order.
 //!
-//! Every finished point is appended to the results file as one CSV line, written with a single `write` and
-//! flushed to disk before the next point starts, so a run that is killed loses at most the points in flight. A
-//! rerun reads the file, repairs a torn last line (a line without its newline is dropped), and skips every point
-//! already present. A point whose solver fails is recorded, with its message, in a second file next to the results
-//! ([`failures_path`], written the same way) and is not run again unless [`SweepOptions::retry_failed`] is set.
-//! `shard = (i, n)` keeps every n-th chain starting at i, so that n independent jobs (a cluster
-//! job array) cover the sweep between them; [`merge`] joins their files.
+//! Every finished point is appended to the results file as one CSV record (the `csv` crate: quoted where a field
+//! needs it), written with a single `write` and flushed to disk before the next point starts, so a run that is
+//! killed loses at most the points in flight. A row is identified by its key (α, φs, v̄, facets) *and* the sweep's
+//! settings ([`SweepOptions::settings`]: every setting that changes a value, written as columns after the key), so a
+//! rerun with a changed setting computes its points again instead of serving the old values; a rerun with the same
+//! settings skips every point already present.
+//!
+//! The results file is ours or it is left alone: an existing file whose first line is not this sweep's header is
+//! refused before anything is written ([`MorphologyError::ForeignFile`]); only in a file of ours is a torn last line
+//! (an interrupted write) cut off. While a sweep runs it holds [`OutputLock`] (`NAME.lock`), so a second run on the
+//! same file stops with a message naming the first one's process instead of computing every point twice.
+//!
+//! A point whose solver fails is recorded, with its message, in a second file ([`failures_path`], written the same
+//! way) and is not run again unless [`SweepOptions::retry_failed`] is set. `shard = (i, n)` keeps every n-th chain
+//! starting at i, so that n independent jobs (a cluster job array) cover the sweep between them; [`merge`] joins
+//! their files.
 //!
 //! The sweep knows nothing about meshes or solvers: the caller passes a closure that minimises one point, given
 //! the warm-start state of the previous point of its chain, and returns the extra columns and the state.
 
+mod lock;
+mod results;
+
 use std::{
-    collections::{BTreeMap, HashSet},
-    fs::OpenOptions,
-    io::Write,
+    collections::BTreeMap,
     path::{Path, PathBuf},
     sync::Mutex,
     time::Instant,
@@ -27,6 +37,9 @@ use std::{
 use rayon::prelude::*;
 
 use crate::error::{MorphologyError, Result};
+
+pub use lock::OutputLock;
+use results::Layout;
 
 /// The key columns of every results file, in this order.
 pub const KEY_COLUMNS: [&str; 4] = ["alpha", "solid_area_fraction", "reduced_volume", "facets"];
@@ -99,8 +112,12 @@ pub enum Continuation {
 /// How to run a sweep.
 #[derive(Debug, Clone)]
 pub struct SweepOptions {
-    /// Names of the columns the solver returns, after the key columns.
+    /// Names of the columns the solver returns, after the key columns and the settings.
     pub value_columns: Vec<String>,
+    /// Every setting that changes a value (name and value, e.g. `("thickness_over_radius", 1e-4)`): written as
+    /// columns after the key columns and part of each row's identity, so a row computed with other settings is
+    /// neither skipped nor returned by [`read_results`]. The names are part of the header.
+    pub settings: Vec<(String, f64)>,
     /// `(i, n)`: run only chains whose index modulo n is i. `(0, 1)` runs everything.
     pub shard: (usize, usize),
     /// Order along v̄.
@@ -157,162 +174,152 @@ impl SweepReport {
     }
 }
 
-/// Reads the keys present in a results file, repairing a torn last line. Creates the file with its header if it
-/// does not exist; checks the header if it does.
-pub fn open_results(path: &Path, value_columns: &[String]) -> Result<HashSet<String>> {
-    let header = header_line(value_columns);
-    let err = |message: String| MorphologyError::ResultsFile {
-        path: path.display().to_string(),
-        message,
-    };
-    if !path.exists() {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| err(format!("cannot create the folder: {e}")))?;
-        }
-        let mut f = OpenOptions::new()
-            .create_new(true)
-            .write(true)
-            .open(path)
-            .map_err(|e| err(format!("cannot create: {e}")))?;
-        f.write_all(header.as_bytes())
-            .and_then(|_| f.sync_all())
-            .map_err(|e| err(format!("cannot write the header: {e}")))?;
-        return Ok(HashSet::new());
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
-    let keep = cut_torn_line(path, &text)?;
-    if keep < text.len() {
-        if keep == 0 {
-            std::fs::remove_file(path).map_err(|e| err(format!("cannot repair: {e}")))?;
-        }
-        return open_results(path, value_columns);
-    }
-    let mut lines = text.lines();
-    let found = lines.next().unwrap_or("");
-    if format!("{found}\n") != header {
-        return Err(err(format!(
-            "the header `{found}` does not match this sweep's columns `{}`; use another output file",
-            header.trim_end()
-        )));
-    }
-    let ncols = KEY_COLUMNS.len() + value_columns.len();
-    let mut keys = HashSet::new();
-    for (i, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != ncols {
-            return Err(err(format!(
-                "line {}: {} fields, expected {ncols}",
-                i + 2,
-                cells.len()
-            )));
-        }
-        keys.insert(cells[..KEY_COLUMNS.len()].join(","));
-    }
-    Ok(keys)
-}
-
-/// The file where [`run`] records failed points: `NAME.failed.csv` next to `NAME.csv` (columns: the key columns
-/// and `error`, the solver's message on one line).
+/// The file where [`run`] records failed points: `NAME.failed.csv` after the full name `NAME` of the results
+/// file, so that `shared.csv` and `shared.txt` have their own (columns: the key columns, the settings and `error`,
+/// the solver's message, quoted where it holds commas or quotes).
 ///
 /// ```
 /// use std::path::Path;
 /// let f = morphology::sweep::failures_path(Path::new("out/fig3_sweep.csv"));
-/// assert_eq!(f, Path::new("out/fig3_sweep.failed.csv"));
+/// assert_eq!(f, Path::new("out/fig3_sweep.csv.failed.csv"));
 /// ```
 pub fn failures_path(results: &Path) -> PathBuf {
-    let stem = results
-        .file_stem()
-        .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
-    results.with_file_name(format!("{stem}.failed.csv"))
+    results::sibling(results, ".failed.csv")
 }
 
-const FAILURES_HEADER: &str = "alpha,solid_area_fraction,reduced_volume,facets,error\n";
+/// The columns of the results file: key, settings, values.
+fn results_layout(options: &SweepOptions) -> Layout {
+    let mut columns: Vec<String> = KEY_COLUMNS.iter().map(|c| c.to_string()).collect();
+    columns.extend(options.settings.iter().map(|(name, _)| name.clone()));
+    let identity_width = columns.len();
+    columns.extend(options.value_columns.iter().cloned());
+    Layout {
+        columns,
+        identity_width,
+    }
+}
 
-/// The failures recorded by earlier runs (key → message); none if the file does not exist. A torn last line
-/// (an interrupted write) is ignored; it is overwritten by the next record.
-fn read_failures(path: &Path) -> Result<BTreeMap<String, String>> {
-    let err = |message: String| MorphologyError::ResultsFile {
-        path: path.display().to_string(),
-        message,
+/// The columns of the failures file: key, settings, `error`.
+fn failures_layout(options: &SweepOptions) -> Layout {
+    let mut l = results_layout(options);
+    l.columns.truncate(l.identity_width);
+    l.columns.push("error".into());
+    l
+}
+
+/// The identity cells of a point under `options`' settings.
+fn identity_cells(p: &SweepPoint, options: &SweepOptions) -> Vec<String> {
+    let mut cells = vec![
+        p.alpha.to_string(),
+        p.solid_area_fraction.to_string(),
+        p.reduced_volume.to_string(),
+        p.facets.to_string(),
+    ];
+    cells.extend(options.settings.iter().map(|(_, v)| v.to_string()));
+    cells
+}
+
+fn check_options(options: &SweepOptions) -> Result<()> {
+    for (name, value) in &options.settings {
+        if !value.is_finite() {
+            return Err(MorphologyError::OutOfRange {
+                field: "settings",
+                value: format!("{name} = {value}"),
+                valid: "every setting must be a finite number".into(),
+            });
+        }
+        let clash = KEY_COLUMNS.contains(&name.as_str())
+            || options.value_columns.contains(name)
+            || options.settings.iter().filter(|(n, _)| n == name).count() > 1;
+        if clash || name.is_empty() {
+            return Err(MorphologyError::OutOfRange {
+                field: "settings",
+                value: format!("`{name}`"),
+                valid: "setting names must be non-empty and differ from each other and from every column".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks, before anything is computed or written, that `results` (and its failures file) are files of this
+/// sweep or do not exist yet: an existing file whose header is not this sweep's is a
+/// [`MorphologyError::ForeignFile`]. Reads only.
+///
+/// ```
+/// use morphology::sweep::{check_results_file, SweepOptions, Continuation};
+/// let dir = std::env::temp_dir().join(format!("check-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let notes = dir.join("notes.txt");
+/// std::fs::write(&notes, "my notes").unwrap();
+/// let opts = SweepOptions { value_columns: vec!["energy".into()], settings: vec![], shard: (0, 1),
+///                           continuation: Continuation::Inflating, retry_failed: false };
+/// assert!(check_results_file(&notes, &opts).unwrap_err().is_refusal());
+/// assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes");
+/// std::fs::remove_dir_all(dir).unwrap();
+/// ```
+pub fn check_results_file(results: &Path, options: &SweepOptions) -> Result<()> {
+    check_options(options)?;
+    let header = results_layout(options).header_line()?;
+    results::read_ours(results, &header, "results file")?;
+    let failures = failures_path(results);
+    results::read_ours(
+        &failures,
+        &failures_layout(options).header_line()?,
+        "failures file",
+    )?;
+    Ok(())
+}
+
+/// The rows of a results file computed with `options`' settings, in file order (a point computed twice, by runs
+/// that did not see each other's line, is given once, its last line). Rows of other settings are not returned; a
+/// torn last line is ignored. The file must be one of this sweep's ([`check_results_file`]).
+pub fn read_results(results: &Path, options: &SweepOptions) -> Result<Vec<(SweepPoint, Vec<f64>)>> {
+    check_options(options)?;
+    let layout = results_layout(options);
+    let header = layout.header_line()?;
+    let text = results::read_ours(results, &header, "results file")?.unwrap_or_default();
+    let settings: Vec<String> = options
+        .settings
+        .iter()
+        .map(|(_, v)| v.to_string())
+        .collect();
+    let err = |line: usize, message: String| MorphologyError::ResultsFile {
+        path: results.display().to_string(),
+        message: format!("line {line}: {message}"),
     };
-    if !path.exists() {
-        return Ok(BTreeMap::new());
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
-    let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
-    let mut lines = complete.lines();
-    if let Some(found) = lines.next() {
-        if format!("{found}\n") != FAILURES_HEADER {
-            return Err(err(format!(
-                "the header `{found}` is not `{}`",
-                FAILURES_HEADER.trim_end()
-            )));
+    let mut out: Vec<(SweepPoint, Vec<f64>)> = Vec::new();
+    let mut index: BTreeMap<String, usize> = BTreeMap::new();
+    for (line, cells) in results::records(results, &text, layout.columns.len())? {
+        if cells[KEY_COLUMNS.len()..layout.identity_width] != settings[..] {
+            continue;
         }
-    }
-    let mut out = BTreeMap::new();
-    for (i, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.splitn(KEY_COLUMNS.len() + 1, ',').collect();
-        if cells.len() != KEY_COLUMNS.len() + 1 {
-            return Err(err(format!(
-                "line {}: expected the key and a message",
-                i + 2
-            )));
+        let num = |c: &str| {
+            c.parse::<f64>()
+                .map_err(|e| err(line, format!("`{c}`: {e}")))
+        };
+        let point = SweepPoint {
+            alpha: num(&cells[0])?,
+            solid_area_fraction: num(&cells[1])?,
+            reduced_volume: num(&cells[2])?,
+            facets: cells[3]
+                .parse()
+                .map_err(|e| err(line, format!("facets `{}`: {e}", cells[3])))?,
+        };
+        let values = cells[layout.identity_width..]
+            .iter()
+            .map(|c| num(c))
+            .collect::<Result<Vec<f64>>>()?;
+        let id = cells[..layout.identity_width].join(",");
+        match index.get(&id) {
+            Some(&k) => out[k] = (point, values),
+            None => {
+                index.insert(id, out.len());
+                out.push((point, values));
+            }
         }
-        out.insert(
-            cells[..KEY_COLUMNS.len()].join(","),
-            cells[KEY_COLUMNS.len()].to_string(),
-        );
     }
     Ok(out)
-}
-
-/// Opens the failures file for appending (created with its header; a torn last line cut off).
-fn open_failures(path: &Path) -> Result<std::fs::File> {
-    let err = |message: String| MorphologyError::ResultsFile {
-        path: path.display().to_string(),
-        message,
-    };
-    let text = if path.exists() {
-        std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?
-    } else {
-        String::new()
-    };
-    let keep = cut_torn_line(path, &text)?;
-    let mut f = OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .map_err(|e| err(format!("cannot open for appending: {e}")))?;
-    if keep == 0 {
-        f.write_all(FAILURES_HEADER.as_bytes())
-            .and_then(|_| f.sync_data())
-            .map_err(|e| err(format!("cannot write the header: {e}")))?;
-    }
-    Ok(f)
-}
-
-/// Cuts a torn last line (an interrupted write: text after the last newline) off the file whose contents are
-/// `text`, flushed to disk; returns the length kept (`text.len()` when nothing was torn).
-fn cut_torn_line(path: &Path, text: &str) -> Result<usize> {
-    let keep = text.rfind('\n').map_or(0, |i| i + 1);
-    if keep < text.len() {
-        OpenOptions::new()
-            .write(true)
-            .open(path)
-            .and_then(|f| f.set_len(keep as u64).and_then(|_| f.sync_all()))
-            .map_err(|e| MorphologyError::ResultsFile {
-                path: path.display().to_string(),
-                message: format!("cannot repair: {e}"),
-            })?;
-    }
-    Ok(keep)
-}
-
-fn header_line(value_columns: &[String]) -> String {
-    let mut cols: Vec<&str> = KEY_COLUMNS.to_vec();
-    cols.extend(value_columns.iter().map(String::as_str));
-    format!("{}\n", cols.join(","))
 }
 
 /// Runs the sweep: every point of the shard not yet in `results` is minimised by `solve` and appended.
@@ -326,7 +333,8 @@ fn header_line(value_columns: &[String]) -> String {
 /// let dir = std::env::temp_dir().join(format!("sweep-doc-{}", std::process::id()));
 /// let file = dir.join("sweep.csv");
 /// let points = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99], 100);
-/// let opts = SweepOptions { value_columns: vec!["energy_over_8pi_b".into()], shard: (0, 1),
+/// let opts = SweepOptions { value_columns: vec!["energy_over_8pi_b".into()],
+///                           settings: vec![("thickness_over_radius".into(), 1e-4)], shard: (0, 1),
 ///                           continuation: Continuation::Inflating, retry_failed: false };
 /// let solve = |p: &morphology::sweep::SweepPoint, _warm: Option<f64>| -> Result<(Vec<f64>, f64), String> {
 ///     Ok((vec![1.0 / (1.0 - p.reduced_volume)], p.reduced_volume))
@@ -335,6 +343,9 @@ fn header_line(value_columns: &[String]) -> String {
 /// assert_eq!(first.counts(), (4, 0, 0));
 /// let again = run(&points, &file, &opts, solve, |_| {}).unwrap();
 /// assert_eq!(again.counts(), (0, 4, 0)); // resumed: nothing to do
+/// let thinner = SweepOptions { settings: vec![("thickness_over_radius".into(), 1e-5)], ..opts.clone() };
+/// let changed = run(&points, &file, &thinner, solve, |_| {}).unwrap();
+/// assert_eq!(changed.counts(), (4, 0, 0)); // another setting: computed again, not served stale
 /// std::fs::remove_dir_all(dir).unwrap();
 /// ```
 pub fn run<S, F, O>(
@@ -360,7 +371,12 @@ where
     for p in points {
         check_point(p)?;
     }
-    let done = open_results(results, &options.value_columns)?;
+    check_options(options)?;
+    check_results_file(results, options)?;
+    let _lock = OutputLock::acquire(results)?;
+    let layout = results_layout(options);
+    let failures_layout = failures_layout(options);
+    let (results_file, done) = results::open_results(results, &layout)?;
     let failures = failures_path(results);
     if options.retry_failed && failures.exists() {
         std::fs::remove_file(&failures).map_err(|e| MorphologyError::ResultsFile {
@@ -368,48 +384,19 @@ where
             message: format!("cannot remove to retry its points: {e}"),
         })?;
     }
-    let failed_before = read_failures(&failures)?;
+    let failed_before = results::read_failures(&failures, &failures_layout)?;
+    let id = |p: &SweepPoint| identity_cells(p, options).join(",");
     let failures_file: Mutex<Option<std::fs::File>> = Mutex::new(None);
-    // Chains in a deterministic order (first appearance), points along v̄.
-    let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-    let mut first_seen: Vec<(u64, u64, usize)> = Vec::new();
-    for (i, p) in points.iter().enumerate() {
-        let ck = p.chain_key();
-        let idx = first_seen.iter().position(|k| *k == ck).unwrap_or_else(|| {
-            first_seen.push(ck);
-            first_seen.len() - 1
-        });
-        chains.entry(idx).or_default().push(i);
-    }
-    let chains: Vec<Vec<usize>> = chains
-        .into_iter()
-        .filter(|(idx, _)| idx % shard_n == shard_i)
-        .map(|(_, mut members)| {
-            members.sort_by(|&a, &b| {
-                points[a]
-                    .reduced_volume
-                    .total_cmp(&points[b].reduced_volume)
-            });
-            if options.continuation == Continuation::Deflating {
-                members.reverse();
-            }
-            members
-        })
-        .collect();
+    let chains = shard_chains(points, options);
     let to_run = chains
         .iter()
         .flatten()
         .filter(|&&i| {
-            let k = points[i].key();
+            let k = id(&points[i]);
             !done.contains(&k) && !failed_before.contains_key(&k)
         })
         .count();
-    let file = Mutex::new(OpenOptions::new().append(true).open(results).map_err(|e| {
-        MorphologyError::ResultsFile {
-            path: results.display().to_string(),
-            message: format!("cannot open for appending: {e}"),
-        }
-    })?);
+    let file = Mutex::new(results_file);
     let finished = Mutex::new(0usize);
     let start = Instant::now();
     let outcomes: Vec<Vec<(usize, PointOutcome)>> = chains
@@ -419,12 +406,13 @@ where
             let mut out = Vec::with_capacity(chain.len());
             for &i in chain {
                 let p = &points[i];
-                if done.contains(&p.key()) {
+                let key = id(p);
+                if done.contains(&key) {
                     warm = None;
                     out.push((i, PointOutcome::Skipped));
                     continue;
                 }
-                if let Some(message) = failed_before.get(&p.key()) {
+                if let Some(message) = failed_before.get(&key) {
                     warm = None;
                     out.push((
                         i,
@@ -449,13 +437,9 @@ where
                                 values[k], options.value_columns[k]
                             ))
                         } else {
-                            let mut line = p.key();
-                            for v in &values {
-                                line.push(',');
-                                line.push_str(&format!("{v}"));
-                            }
-                            line.push('\n');
-                            append_line(&file, results, &line)?;
+                            let mut cells = identity_cells(p, options);
+                            cells.extend(values.iter().map(f64::to_string));
+                            append_record(&file, results, &cells)?;
                             warm = Some(state);
                             PointOutcome::Done(values)
                         }
@@ -463,7 +447,9 @@ where
                     Err(message) => PointOutcome::Failed(message),
                 };
                 if let PointOutcome::Failed(message) = &outcome {
-                    record_failure(&failures_file, &failures, &p.key(), message)?;
+                    let mut cells = identity_cells(p, options);
+                    cells.push(message.replace(['\n', '\r'], " "));
+                    record_failure(&failures_file, &failures, &failures_layout, &cells)?;
                 }
                 out.push((i, outcome));
                 let n = {
@@ -492,38 +478,54 @@ where
     Ok(SweepReport { points: report })
 }
 
+/// The chains of this shard (indices into `points`), in a deterministic order (first appearance), each ordered
+/// along v̄ in the direction of `options.continuation`.
+fn shard_chains(points: &[SweepPoint], options: &SweepOptions) -> Vec<Vec<usize>> {
+    let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    let mut first_seen: Vec<(u64, u64, usize)> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let ck = p.chain_key();
+        let idx = first_seen.iter().position(|k| *k == ck).unwrap_or_else(|| {
+            first_seen.push(ck);
+            first_seen.len() - 1
+        });
+        chains.entry(idx).or_default().push(i);
+    }
+    chains
+        .into_iter()
+        .filter(|(idx, _)| idx % options.shard.1 == options.shard.0)
+        .map(|(_, mut members)| {
+            members.sort_by(|&a, &b| {
+                points[a]
+                    .reduced_volume
+                    .total_cmp(&points[b].reduced_volume)
+            });
+            if options.continuation == Continuation::Deflating {
+                members.reverse();
+            }
+            members
+        })
+        .collect()
+}
+
 /// Appends one failure record (opening the file on the first one), in one write flushed to disk.
 fn record_failure(
     file: &Mutex<Option<std::fs::File>>,
     path: &Path,
-    key: &str,
-    message: &str,
+    layout: &Layout,
+    cells: &[String],
 ) -> Result<()> {
     let mut guard = file.lock().unwrap_or_else(|e| e.into_inner());
     let f = match guard.as_mut() {
         Some(f) => f,
-        None => guard.insert(open_failures(path)?),
+        None => guard.insert(results::open_failures(path, layout)?),
     };
-    let one_line: String = message
-        .chars()
-        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
-        .collect();
-    f.write_all(format!("{key},{one_line}\n").as_bytes())
-        .and_then(|_| f.sync_data())
-        .map_err(|e| MorphologyError::ResultsFile {
-            path: path.display().to_string(),
-            message: format!("cannot record a failure: {e}"),
-        })
+    results::append(f, path, cells)
 }
 
-fn append_line(file: &Mutex<std::fs::File>, path: &Path, line: &str) -> Result<()> {
+fn append_record(file: &Mutex<std::fs::File>, path: &Path, cells: &[String]) -> Result<()> {
     let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-    f.write_all(line.as_bytes())
-        .and_then(|_| f.sync_data())
-        .map_err(|e| MorphologyError::ResultsFile {
-            path: path.display().to_string(),
-            message: format!("cannot append a result: {e}"),
-        })
+    results::append(&mut f, path, cells)
 }
 
 fn check_point(p: &SweepPoint) -> Result<()> {
@@ -555,67 +557,54 @@ fn check_point(p: &SweepPoint) -> Result<()> {
     Ok(())
 }
 
-/// Joins the results files of several shards into one, sorted by key, each point once. Two files that disagree
-/// on a point's values are an error; identical duplicates are kept once. Written atomically.
-pub fn merge(inputs: &[&Path], output: &Path) -> Result<usize> {
-    let mut header: Option<String> = None;
-    let mut rows: BTreeMap<Vec<u64>, String> = BTreeMap::new();
+/// Joins the results files of several shards of one sweep (`options`' columns and settings) into one, sorted by
+/// key, each row once. Two files that disagree on a row's values are an error; identical duplicates are kept once.
+/// Written atomically; an existing `output` must be a results file of this sweep (it is replaced).
+pub fn merge(inputs: &[&Path], output: &Path, options: &SweepOptions) -> Result<usize> {
+    check_options(options)?;
+    let layout = results_layout(options);
+    let header = layout.header_line()?;
+    results::read_ours(output, &header, "results file")?;
+    let mut rows: BTreeMap<Vec<u64>, Vec<String>> = BTreeMap::new();
     for path in inputs {
         let err = |message: String| MorphologyError::ResultsFile {
             path: path.display().to_string(),
             message,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
-        let mut lines: Vec<&str> = text.lines().collect();
-        if !text.ends_with('\n') {
-            // A torn last line from an interrupted run is not a result.
-            lines.pop();
-        }
-        let h = lines.first().copied().unwrap_or("").to_string();
-        match &header {
-            None => header = Some(h),
-            Some(h0) if *h0 != h => return Err(err(format!("header `{h}` differs from `{h0}`"))),
-            _ => {}
-        }
-        for (i, line) in lines.iter().skip(1).enumerate() {
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() < KEY_COLUMNS.len() {
-                return Err(err(format!("line {}: too few fields", i + 2)));
-            }
-            let mut sort_key = Vec::with_capacity(4);
-            for c in &cells[..KEY_COLUMNS.len()] {
+        let text = results::read_ours(path, &header, "results file")?
+            .ok_or_else(|| err("no such file".into()))?;
+        for (line, cells) in results::records(path, &text, layout.columns.len())? {
+            let mut sort_key = Vec::with_capacity(layout.identity_width);
+            for c in &cells[..layout.identity_width] {
                 let v: f64 = c
                     .parse()
-                    .map_err(|_| err(format!("line {}: `{c}` is not a number", i + 2)))?;
+                    .map_err(|_| err(format!("line {line}: `{c}` is not a number")))?;
                 // Order-preserving bit pattern for non-negative floats.
                 sort_key.push(v.to_bits());
             }
-            if let Some(prev) = rows.insert(sort_key, line.to_string()) {
-                if prev != *line {
+            if let Some(prev) = rows.insert(sort_key, cells.clone()) {
+                if prev != cells {
                     return Err(err(format!(
-                        "line {}: point {} has different values in another file",
-                        i + 2,
-                        cells[..4].join(",")
+                        "line {line}: point {} has different values in another file",
+                        cells[..layout.identity_width].join(",")
                     )));
                 }
             }
         }
     }
-    let header = header.ok_or_else(|| MorphologyError::ResultsFile {
-        path: output.display().to_string(),
-        message: "no input files".into(),
-    })?;
-    let mut text = format!("{header}\n");
-    for line in rows.values() {
-        text.push_str(line);
-        text.push('\n');
+    let mut text = header;
+    for cells in rows.values() {
+        text.push_str(&results::record_line(cells, output)?);
     }
-    let tmp = output.with_extension(format!("tmp-{}", std::process::id()));
+    let tmp = results::sibling(output, &format!(".tmp-{}", std::process::id()));
     std::fs::write(&tmp, &text)
         .and_then(|_| std::fs::rename(&tmp, output))
-        .map_err(|e| MorphologyError::ResultsFile {
-            path: output.display().to_string(),
-            message: format!("cannot write: {e}"),
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            MorphologyError::ResultsFile {
+                path: output.display().to_string(),
+                message: format!("cannot write: {e}"),
+            }
         })?;
     Ok(rows.len())
 }

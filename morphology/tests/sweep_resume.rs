@@ -24,6 +24,10 @@ fn points() -> Vec<SweepPoint> {
 fn options() -> SweepOptions {
     SweepOptions {
         value_columns: vec!["energy_over_8pi_b".into(), "warm_started".into()],
+        settings: vec![
+            ("thickness_over_radius".into(), 1e-4),
+            ("poisson_ratio".into(), 0.4),
+        ],
         shard: (0, 1),
         continuation: Continuation::Inflating,
         retry_failed: false,
@@ -147,7 +151,7 @@ fn shards_cover_the_sweep_and_merge_into_one_file() {
     }
     let merged = dir.join("merged.csv");
     let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    assert_eq!(merge(&refs, &merged).unwrap(), pts.len());
+    assert_eq!(merge(&refs, &merged, &options()).unwrap(), pts.len());
     // Same content as an unsharded run (up to order).
     let single = dir.join("single.csv");
     run(&pts, &single, &options(), solve(Duration::ZERO), |_| {}).unwrap();
@@ -172,7 +176,7 @@ fn continuation_warm_starts_along_reduced_volume_and_rejects_nan() {
         .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
         .collect();
     assert_eq!(v, vec![0.98, 0.99, 0.995]);
-    let warm: Vec<&str> = lines.iter().map(|l| l.split(',').nth(5).unwrap()).collect();
+    let warm: Vec<&str> = lines.iter().map(|l| l.split(',').nth(7).unwrap()).collect();
     assert_eq!(warm, vec!["0", "1", "1"]);
     assert_eq!(report.counts(), (3, 0, 0));
 
@@ -206,10 +210,152 @@ fn header_mismatch_is_an_error_not_a_mixed_file() {
         "alpha,solid_area_fraction,reduced_volume,facets,other\n",
     )
     .unwrap();
-    let e = run(&points(), &file, &options(), solve(Duration::ZERO), |_| {})
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("does not match"), "{e}");
+    let e = run(&points(), &file, &options(), solve(Duration::ZERO), |_| {}).unwrap_err();
+    assert!(e.is_refusal(), "{e}");
+    assert!(e.to_string().contains("is not a results file"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A file we did not make is never changed: not a byte is cut (no "torn line" repair), nothing is appended, no
+/// failures file is made, and the error says so.
+#[test]
+fn foreign_files_are_left_untouched_byte_for_byte() {
+    let dir = temp_dir("foreign");
+    let cases: [(&str, &[u8]); 5] = [
+        ("precious.csv", b"my,important,data\n1,2,3\n4,5,6"),
+        ("notes.txt", b"a one-line note"),
+        ("empty.csv", b""),
+        (
+            "scene.toml",
+            b"[sweep]\nalphas = [1.0]\noutput = \"scene.toml\"",
+        ),
+        ("binary.csv", &[0xff, 0xfe, 0x00, 0x41]),
+    ];
+    for (name, bytes) in cases {
+        let file = dir.join(name);
+        std::fs::write(&file, bytes).unwrap();
+        let e = run(&points(), &file, &options(), solve(Duration::ZERO), |_| {}).unwrap_err();
+        assert!(e.is_refusal(), "{name}: {e}");
+        assert!(e.to_string().contains("left untouched"), "{name}: {e}");
+        assert_eq!(std::fs::read(&file).unwrap(), bytes, "{name} unchanged");
+        assert!(!morphology::sweep::failures_path(&file).exists());
+        assert!(!dir.join(format!("{name}.lock")).exists());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A rerun with a changed value-affecting setting computes every point again (the old rows stay, unused), and
+/// `read_results` returns only the rows of the settings asked for.
+#[test]
+fn a_changed_setting_is_recomputed_never_served_stale() {
+    let dir = temp_dir("settings");
+    let file = dir.join("sweep.csv");
+    let pts = grid(&[1.0], &[0.02], &[0.98, 0.99], 100);
+    let scaled = |factor: f64| {
+        move |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), String> {
+            Ok((vec![factor * p.reduced_volume, 0.0], ()))
+        }
+    };
+    assert_eq!(
+        run(&pts, &file, &options(), scaled(1.0), |_| {})
+            .unwrap()
+            .counts(),
+        (2, 0, 0)
+    );
+    for (k, name) in ["thickness_over_radius", "poisson_ratio"]
+        .iter()
+        .enumerate()
+    {
+        let mut changed = options();
+        changed.settings[k].1 *= 0.5;
+        let r = run(&pts, &file, &changed, scaled(2.0), |_| {}).unwrap();
+        assert_eq!(r.counts(), (2, 0, 0), "{name} changed: computed again");
+        let rows = morphology::sweep::read_results(&file, &changed).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert!(rows.iter().all(|(p, v)| v[0] == 2.0 * p.reduced_volume));
+    }
+    let original = morphology::sweep::read_results(&file, &options()).unwrap();
+    assert!(original.iter().all(|(p, v)| v[0] == p.reduced_volume));
+    // Same settings again: nothing to do.
+    assert_eq!(
+        run(&pts, &file, &options(), scaled(3.0), |_| {})
+            .unwrap()
+            .counts(),
+        (0, 2, 0)
+    );
+    // A setting the file does not have (another set of columns) is refused, not mixed in.
+    let mut more = options();
+    more.settings.push(("coarse_facets".into(), 200.0));
+    let e = run(&pts, &file, &more, scaled(1.0), |_| {}).unwrap_err();
+    assert!(e.is_refusal(), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Two runs on one results file at the same time: the second stops with a message naming the first one's process
+/// and the lock file, and every point is in the file exactly once.
+#[test]
+fn a_second_writer_is_refused_while_the_first_runs() {
+    let dir = temp_dir("lock");
+    let file = dir.join("shared.csv");
+    let pts = points();
+    let started = std::sync::atomic::AtomicBool::new(false);
+    let second = std::thread::scope(|s| {
+        let first = s.spawn(|| {
+            let slow = |p: &SweepPoint, w: Option<f64>| {
+                started.store(true, std::sync::atomic::Ordering::SeqCst);
+                solve(Duration::from_millis(20))(p, w)
+            };
+            run(&pts, &file, &options(), slow, |_| {}).unwrap()
+        });
+        while !started.load(std::sync::atomic::Ordering::SeqCst) {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        let second = run(&pts, &file, &options(), solve(Duration::ZERO), |_| {});
+        assert_eq!(first.join().unwrap().counts(), (pts.len(), 0, 0));
+        second
+    });
+    let e = second.unwrap_err();
+    assert!(e.is_refusal(), "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains(&format!("process {}", std::process::id())),
+        "{msg}"
+    );
+    assert!(msg.contains("shared.csv.lock"), "{msg}");
+    let lines = data_lines(&file);
+    let unique: std::collections::HashSet<&String> = lines.iter().collect();
+    assert_eq!(lines.len(), pts.len());
+    assert_eq!(unique.len(), pts.len());
+    assert!(
+        !dir.join("shared.csv.lock").exists(),
+        "lock removed at the end"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `shared.csv` and `shared.txt` keep their own failures files.
+#[test]
+fn failures_files_are_named_after_the_full_output_name() {
+    let dir = temp_dir("names");
+    let fail =
+        |_: &SweepPoint, _: Option<f64>| -> Result<(Vec<f64>, f64), String> { Err("no".into()) };
+    let pts = grid(&[1.0], &[0.02], &[0.98], 100);
+    run(&pts, &dir.join("shared.csv"), &options(), fail, |_| {}).unwrap();
+    let ok = run(
+        &pts,
+        &dir.join("shared.txt"),
+        &options(),
+        solve(Duration::ZERO),
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        ok.counts(),
+        (1, 0, 0),
+        "not skipped for the other file's failure"
+    );
+    assert!(dir.join("shared.csv.failed.csv").exists());
+    assert!(!dir.join("shared.txt.failed.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -219,7 +365,7 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     let dir = temp_dir("failures");
     let file = dir.join("sweep.csv");
     let failures = morphology::sweep::failures_path(&file);
-    assert_eq!(failures, dir.join("sweep.failed.csv"));
+    assert_eq!(failures, dir.join("sweep.csv.failed.csv"));
     let pts = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99, 0.995], 100);
     let calls = AtomicUsize::new(0);
     // Deterministic failure at v̄ = 0.995, with a message over two lines and commas.
@@ -238,10 +384,14 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     let lines: Vec<&str> = recorded.lines().collect();
     assert_eq!(
         lines[0],
-        "alpha,solid_area_fraction,reduced_volume,facets,error"
+        "alpha,solid_area_fraction,reduced_volume,facets,thickness_over_radius,poisson_ratio,error"
     );
     assert_eq!(lines.len(), 3, "{recorded}");
-    assert!(lines[1].ends_with(",continuation stuck, at v̄ = 0.99 second line"));
+    // The message holds a comma: quoted, so that CSV readers see one field.
+    assert!(
+        lines[1].ends_with(",\"continuation stuck, at v̄ = 0.99 second line\""),
+        "{recorded}"
+    );
     // A rerun runs nothing: finished points are skipped, failed ones reported from the record.
     let again = run(&pts, &file, &options(), solver, |_| {}).unwrap();
     assert_eq!(again.counts(), (0, 4, 2));

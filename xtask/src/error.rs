@@ -43,6 +43,9 @@ pub enum XtaskError {
     /// A computation in the phase layer failed.
     #[error(transparent)]
     Phase(#[from] phase::PhaseError),
+    /// A sweep's results file: refused (another program's file, or one another run is writing) or unreadable.
+    #[error(transparent)]
+    Sweep(#[from] morphology::MorphologyError),
 }
 
 impl XtaskError {
@@ -50,7 +53,11 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Schema { .. } | XtaskError::Invalid { .. } | XtaskError::Usage(_) => 2,
-            XtaskError::Io { .. } | XtaskError::Phase(_) | XtaskError::Compute(_) => 1,
+            XtaskError::Sweep(e) if e.is_refusal() => 2,
+            XtaskError::Io { .. }
+            | XtaskError::Phase(_)
+            | XtaskError::Compute(_)
+            | XtaskError::Sweep(_) => 1,
         }
     }
 }

@@ -1,95 +1,173 @@
-//! Project tasks. Run as `cargo xtask <command>`:
+//! The command line of the project's tasks (`xtask`, also run as `cargo xtask ...` inside the repository, or
+//! installed with `cargo install --path xtask`). See `docs/cli.md` and `xtask --help`; every subcommand has its own
+//! `--help`.
 //!
-//! - `scene FILE.toml [--json]`: run a scene (see the README for the schema).
-//! - `reproduce-figures [--out DIR] [--only fig1c,...] [--full] [--retry-failed]`: the paper's figures, their data
-//!   and REPORT.md.
-//! - `work-precision [--out DIR]`: error against run time of the tension solvers (markdown, CSV, plot).
-//! - `compare-evolver [--out DIR]`: our energies and gradients next to Surface Evolver's on identical meshes.
-//! - `compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`: our minimiser and Surface
-//!   Evolver's relaxation side by side (`--cross-start`: each restarted from the other's final state).
+//! Exit codes: 0 on success (also when the reader of standard output stops early, as `| head` does), 2 for a usage
+//! error or bad input (scene, liquidus file, an output file we will not touch), 1 for a failure while computing or
+//! writing (a full disk included).
 
-use std::path::PathBuf;
+use std::{
+    io::Write,
+    path::{Path, PathBuf},
+};
+
+use clap::{Args, Parser, Subcommand};
 
 use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
 
-const USAGE: &str = "usage:
-  cargo xtask scene FILE.toml [--json] [--mesh-out FILE.vtk|FILE.vtu|FILE.ply]
-  cargo xtask reproduce-figures [--out DIR] [--only fig1c,...] [--full] [--retry-failed]
-  cargo xtask work-precision [--out DIR]
-  cargo xtask compare-evolver [--out DIR]
-  cargo xtask compare-minimizer [--out DIR] [--points quick|paper|smoke|converged] [--cross-start]";
+/// Sculpting 2D crystals via membrane contractions: scenes, the paper's figures and comparisons.
+#[derive(Debug, Parser)]
+#[command(name = "xtask", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scene file (TOML; see docs/cli.md and the README for the schema).
+    Scene(SceneArgs),
+    /// The paper's figures, their data and REPORT.md.
+    ReproduceFigures(ReproduceArgs),
+    /// Error against run time of the tension solvers (markdown, CSV, plot).
+    WorkPrecision(OutArgs),
+    /// Our energies and gradients next to Surface Evolver's on identical meshes.
+    CompareEvolver(OutArgs),
+    /// Our minimiser and Surface Evolver's relaxation side by side.
+    CompareMinimizer(MinimizerArgs),
+}
+
+#[derive(Debug, Args)]
+struct SceneArgs {
+    /// The scene file, or `-` to read it from standard input (relative paths in it are then relative to the
+    /// current directory).
+    file: PathBuf,
+    /// Print the output as one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Write the relaxed vesicle mesh (FILE.vtk, FILE.vtu or FILE.ply) into an existing folder.
+    #[arg(long, value_name = "FILE")]
+    mesh_out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+struct ReproduceArgs {
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    out: PathBuf,
+    /// Only these figures, comma-separated (e.g. fig1c,fig3).
+    #[arg(long, value_name = "LIST")]
+    only: Option<String>,
+    /// The paper's full grid instead of the quick one.
+    #[arg(long)]
+    full: bool,
+    /// Run the sweep points that an earlier run recorded as failed again.
+    #[arg(long)]
+    retry_failed: bool,
+}
+
+#[derive(Debug, Args)]
+struct OutArgs {
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct MinimizerArgs {
+    /// Output folder (created if needed; default `figures`).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Point set.
+    #[arg(long, value_parser = ["quick", "paper", "smoke", "converged"])]
+    points: Option<String>,
+    /// Restart each program from the other's final state.
+    #[arg(long)]
+    cross_start: bool,
+}
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if let Err(e) = run(&args) {
+    let cli = Cli::try_parse().unwrap_or_else(|e| e.exit());
+    if let Err(e) = run(cli.command) {
         eprintln!("error: {e}");
         std::process::exit(e.exit_code());
     }
 }
 
-fn run(args: &[String]) -> Result<(), XtaskError> {
-    let (cmd, rest) = args
-        .split_first()
-        .ok_or_else(|| XtaskError::Usage(format!("no command given\n{USAGE}")))?;
-    if rest.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
-        return Ok(());
-    }
-    match cmd.as_str() {
-        "scene" => run_scene(rest),
-        "reproduce-figures" => figures::reproduce(&figures::Options::parse(rest)?),
-        "work-precision" => peers::work_precision(&peers::out_dir(rest)?),
-        "compare-evolver" => peers::compare_evolver(&peers::out_dir(rest)?),
-        "compare-minimizer" => evolver_relax::compare_minimizer(rest),
-        "help" | "--help" | "-h" => {
-            println!("{USAGE}");
-            Ok(())
+fn run(command: Command) -> Result<(), XtaskError> {
+    match command {
+        Command::Scene(a) => run_scene(&a),
+        Command::ReproduceFigures(a) => {
+            let mut args = vec!["--out".to_string(), path_arg(&a.out)?];
+            if let Some(only) = a.only {
+                args.extend(["--only".to_string(), only]);
+            }
+            if a.full {
+                args.push("--full".into());
+            }
+            if a.retry_failed {
+                args.push("--retry-failed".into());
+            }
+            figures::reproduce(&figures::Options::parse(&args)?)
         }
-        other => Err(XtaskError::Usage(format!(
-            "unknown command `{other}`\n{USAGE}"
-        ))),
+        Command::WorkPrecision(a) => peers::work_precision(&a.out),
+        Command::CompareEvolver(a) => peers::compare_evolver(&a.out),
+        Command::CompareMinimizer(a) => {
+            let mut args = Vec::new();
+            if let Some(out) = &a.out {
+                args.extend(["--out".to_string(), path_arg(out)?]);
+            }
+            if let Some(points) = a.points {
+                args.extend(["--points".to_string(), points]);
+            }
+            if a.cross_start {
+                args.push("--cross-start".into());
+            }
+            evolver_relax::compare_minimizer(&args)
+        }
     }
 }
 
-fn run_scene(args: &[String]) -> Result<(), XtaskError> {
-    let mut file = None;
-    let mut json = false;
-    let mut mesh_out: Option<PathBuf> = None;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--json" => json = true,
-            "--mesh-out" => {
-                mesh_out = Some(PathBuf::from(it.next().ok_or_else(|| {
-                    XtaskError::Usage(format!("`--mesh-out` needs a file name\n{USAGE}"))
-                })?))
-            }
-            s if s.starts_with("--") => {
-                return Err(XtaskError::Usage(format!(
-                    "unknown option `{s}` for `scene`\n{USAGE}"
-                )))
-            }
-            s => {
-                if file.replace(PathBuf::from(s)).is_some() {
-                    return Err(XtaskError::Usage(format!(
-                        "`scene` takes one file\n{USAGE}"
-                    )));
-                }
-            }
-        }
-    }
-    let file =
-        file.ok_or_else(|| XtaskError::Usage(format!("`scene` needs a FILE.toml\n{USAGE}")))?;
-    let loaded = scene::load(&file)?;
-    let out = scene::run_with(&loaded, mesh_out.as_deref())?;
-    if json {
-        let text = serde_json::to_string(&out).map_err(|e| XtaskError::Io {
+/// A path as the text the task parsers take (they read UTF-8 arguments).
+fn path_arg(p: &Path) -> Result<String, XtaskError> {
+    p.to_str().map(str::to_string).ok_or_else(|| {
+        XtaskError::Usage(format!(
+            "the path {} is not valid UTF-8",
+            p.to_string_lossy()
+        ))
+    })
+}
+
+fn run_scene(a: &SceneArgs) -> Result<(), XtaskError> {
+    let loaded = if a.file.as_os_str() == "-" {
+        scene::load_stdin()?
+    } else {
+        scene::load(&a.file)?
+    };
+    let out = scene::run_with(&loaded, a.mesh_out.as_deref())?;
+    let text = if a.json {
+        let mut t = serde_json::to_string(&out).map_err(|e| XtaskError::Io {
             path: "stdout".into(),
             message: format!("cannot serialise the output: {e}"),
         })?;
-        println!("{text}");
+        t.push('\n');
+        t
     } else {
-        print!("{}", scene::summary(&out));
+        scene::summary(&out)
+    };
+    write_stdout(&text)
+}
+
+/// Writes `text` to standard output. A reader that stopped early (broken pipe, `| head`) ends the program quietly;
+/// any other failure (a full disk) is a typed I/O error, never a panic.
+fn write_stdout(text: &str) -> Result<(), XtaskError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(XtaskError::Io {
+            path: "standard output".into(),
+            message: format!("cannot write the result: {e}"),
+        }),
     }
-    Ok(())
 }

@@ -21,7 +21,8 @@ pub fn prepare_dir(dir: &Path) -> Result<(), XtaskError> {
     Ok(())
 }
 
-/// Writes `contents` to `path` atomically (temporary file in the same folder, fsync, rename).
+/// Writes `contents` to `path` atomically (temporary file in the same folder, fsync, rename); on failure the
+/// temporary file is removed and `path` is as it was.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), XtaskError> {
     let err = |e: std::io::Error| XtaskError::Io {
         path: path.display().to_string(),
@@ -32,14 +33,17 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), XtaskError> {
         name.push(format!(".tmp-{}", std::process::id()));
         path.with_file_name(name)
     };
-    let mut f = std::fs::File::create(&tmp).map_err(err)?;
-    f.write_all(contents).map_err(err)?;
-    f.sync_all().map_err(err)?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(err)
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(contents).and_then(|_| f.sync_all()))
+        .and_then(|_| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        // Never leave the temporary file behind (a full disk, a folder removed meanwhile).
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(err)
 }
 
-/// A CSV table built in memory and written atomically.
+/// A CSV table built in memory (through the `csv` crate: a field that needs it is quoted) and written atomically.
 #[derive(Debug, Clone, Default)]
 pub struct Csv {
     text: String,
@@ -48,16 +52,27 @@ pub struct Csv {
 impl Csv {
     /// A table with the given header columns.
     pub fn new(columns: &[&str]) -> Self {
-        Self {
-            text: format!("{}\n", columns.join(",")),
+        let mut t = Self::default();
+        t.push_record(columns);
+        t
+    }
+
+    fn push_record<S: AsRef<[u8]>>(&mut self, cells: &[S]) {
+        let mut w = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(Vec::new());
+        // Writing into a Vec cannot fail, and the cells are UTF-8 text.
+        if w.write_record(cells).is_ok() {
+            if let Ok(bytes) = w.into_inner() {
+                self.text.push_str(&String::from_utf8_lossy(&bytes));
+            }
         }
     }
 
     /// Appends a row of numbers (full precision, shortest round-trip form).
     pub fn row(&mut self, values: &[f64]) {
         let cells: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
-        self.text.push_str(&cells.join(","));
-        self.text.push('\n');
+        self.push_record(&cells);
     }
 
     /// Writes the table atomically.

@@ -137,13 +137,13 @@ fn missing_or_double_composition_is_rejected() {
     assert_bad(
         &run_text(
             "d.toml",
-            "[membrane]\ndppc_wt_percent = 50.0\ndppc_mole_fraction = 0.5\n",
+            "[membrane]\ndppc_wt_percent = 50.0\ndppc_mole_fraction = 0.5\n[phase]\ntemperatures_c = [30.0]\n",
         ),
         &["exactly one"],
     );
     assert_bad(
         &run_text("n.toml", "[phase]\ntemperatures_c = [30.0]\n"),
-        &["missing field `membrane`"],
+        &["`membrane`", "[phase] needs a `[membrane]` section"],
     );
 }
 

@@ -70,9 +70,18 @@ fn selection_sweep_example_runs_and_resumes() {
     assert!(sel[0]["distinguishable"].is_boolean());
     let csv = dir.join("selection-sweep.csv");
     let header = std::fs::read_to_string(&csv).unwrap();
-    assert!(header.starts_with(
-        "alpha,solid_area_fraction,reduced_volume,facets,energy_over_8pi_b,energy_error_estimate,"
-    ));
+    // The key, then every setting that changes a value (a rerun with another one computes again), then the values.
+    assert!(
+        header.starts_with(
+            "alpha,solid_area_fraction,reduced_volume,facets,thickness_over_radius,poisson_ratio,young_modulus,\
+             coarse_facets,protocol_version,protocol_fingerprint,energy_over_8pi_b,energy_error_estimate,"
+        ),
+        "{header}"
+    );
+    for row in header.lines().skip(1) {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells[4..9], ["0.01", "0.4", "10000", "200", "1"]);
+    }
     let done = sweep["done"].as_u64().unwrap() as usize;
     assert_eq!(keys(&csv).len(), done);
     // Rerun: every finished point is skipped, nothing is appended.

@@ -266,12 +266,7 @@ pub(crate) fn solve_point(p: &SweepPoint, s: &PointSettings) -> Result<Vec<f64>,
 }
 
 fn morph_err(e: morphology::MorphologyError) -> XtaskError {
-    match e {
-        morphology::MorphologyError::ResultsFile { path, message } => {
-            XtaskError::Io { path, message }
-        }
-        other => XtaskError::Compute(other.to_string()),
-    }
+    XtaskError::from(e)
 }
 
 /// Runs (or resumes) a sweep into `results`, printing a progress line (points done/total, ETA) on stderr.
@@ -285,6 +280,7 @@ pub(crate) fn run_sweep(
 ) -> Result<SweepReport, XtaskError> {
     let options = SweepOptions {
         value_columns: value_columns(),
+        settings: settings.columns(),
         shard,
         continuation: Continuation::Inflating,
         retry_failed,
@@ -344,28 +340,24 @@ impl Row {
     }
 }
 
-/// Reads a results file and keeps the rows whose key is one of `points`, in the order of `points`.
-pub(crate) fn read_rows(results: &Path, points: &[SweepPoint]) -> Result<Vec<Row>, XtaskError> {
-    let io = |message: String| XtaskError::Io {
-        path: results.display().to_string(),
-        message,
+/// Reads a results file and keeps the rows of `settings` whose key is one of `points`, in the order of `points`.
+pub(crate) fn read_rows(
+    results: &Path,
+    points: &[SweepPoint],
+    settings: &PointSettings,
+) -> Result<Vec<Row>, XtaskError> {
+    let options = SweepOptions {
+        value_columns: value_columns(),
+        settings: settings.columns(),
+        shard: (0, 1),
+        continuation: Continuation::Inflating,
+        retry_failed: false,
     };
-    let text = std::fs::read_to_string(results).map_err(|e| io(format!("cannot read: {e}")))?;
-    let mut by_key: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-    let nkey = sweep::KEY_COLUMNS.len();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != nkey + VALUE_COLUMNS.len() {
-            // A torn last line of a run in flight elsewhere is not a result.
-            continue;
-        }
-        let values = cells[nkey..]
-            .iter()
-            .map(|c| c.parse::<f64>())
-            .collect::<Result<Vec<f64>, _>>()
-            .map_err(|e| io(format!("line {}: {e}", i + 1)))?;
-        by_key.insert(cells[..nkey].join(","), values);
-    }
+    let by_key: BTreeMap<String, Vec<f64>> = sweep::read_results(results, &options)
+        .map_err(morph_err)?
+        .into_iter()
+        .map(|(p, v)| (p.key(), v))
+        .collect();
     Ok(points
         .iter()
         .filter_map(|p| {
@@ -481,7 +473,7 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
             _ => None,
         })
         .collect();
-    let rows = read_rows(&results, &points)?;
+    let rows = read_rows(&results, &points, &settings)?;
     let missing = points.len() - rows.len();
     let per_point = |col: &str| {
         if rows.is_empty() {
@@ -521,7 +513,7 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
     );
     body.push_str(&solver_time_table(&rows));
     if !failed.is_empty() {
-        body.push_str("\nFailed points (not in the figures; recorded in `fig3_sweep.failed.csv`, a rerun reports them without running \
+        body.push_str("\nFailed points (not in the figures; recorded in `fig3_sweep.csv.failed.csv`, a rerun reports them without running \
              them, `--retry-failed` runs them again):\n\n| α | φs | v̄ | error |\n|---|---|---|---|\n");
         for (p, m) in &failed {
             let _ = writeln!(

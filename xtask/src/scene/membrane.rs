@@ -113,16 +113,36 @@ impl MembraneSection {
                         format!("no such file: {}", path.display()),
                     ));
                 }
-                LiquidusTable::from_csv_path(&path)?
+                let table = LiquidusTable::from_csv_path(&path).map_err(|e| {
+                    ctx.invalid("membrane.liquidus_csv", format!("\"{p}\""), e.to_string())
+                })?;
+                for w in table.warnings() {
+                    eprintln!(
+                        "warning: {}: `membrane.liquidus_csv` {}: {w}",
+                        ctx.file,
+                        path.display()
+                    );
+                }
+                table
             }
             None => LiquidusTable::embedded(),
+        };
+        let bad_table = |e: phase::PhaseError| match &self.liquidus_csv {
+            Some(p) => ctx.invalid(
+                "membrane.liquidus_csv",
+                format!("\"{p}\""),
+                format!("the liquidus model cannot be fitted to it: {e}"),
+            ),
+            None => XtaskError::Phase(e),
         };
         let model: Arc<dyn liquidus::LiquidusModel> =
             match (self.liquidus, self.liquidus_csv.is_some()) {
                 (LiquidusChoice::Monotone, false) => phase::default_liquidus(),
-                (LiquidusChoice::Monotone, true) => Arc::new(liquidus::MonotoneCubic::fit(&table)?),
+                (LiquidusChoice::Monotone, true) => {
+                    Arc::new(liquidus::MonotoneCubic::fit(&table).map_err(bad_table)?)
+                }
                 (LiquidusChoice::PaperPolynomial, _) => {
-                    Arc::new(liquidus::PaperPolynomial::fit(&table)?)
+                    Arc::new(liquidus::PaperPolynomial::fit(&table).map_err(bad_table)?)
                 }
             };
         Membrane::try_new(z, model, lever).map_err(|e| {

@@ -20,6 +20,7 @@
 
 mod membrane;
 mod phase_stage;
+mod sweep_settings;
 mod sweep_stage;
 mod tension_stage;
 mod vesicle_stage;
@@ -32,6 +33,7 @@ use crate::error::XtaskError;
 
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
+pub use sweep_settings::{protocol_fingerprint, SWEEP_PROTOCOL_VERSION};
 pub use sweep_stage::{SelectionOutput, SelectionSection, SweepOutput, SweepSection};
 pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
 pub use vesicle_stage::{DomainSection, ElasticitySection, MeshSection, VesicleOutput};
@@ -40,8 +42,8 @@ pub use vesicle_stage::{DomainSection, ElasticitySection, MeshSection, VesicleOu
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// The membrane: composition and phase diagram (required).
-    pub membrane: MembraneSection,
+    /// The membrane: composition and phase diagram (needed by `[phase]` and the tension stage only).
+    pub membrane: Option<MembraneSection>,
     /// Phase-diagram quantities at a list of temperatures.
     pub phase: Option<PhaseSection>,
     /// The vesicle (diameter for the tension stage).
@@ -96,15 +98,47 @@ pub struct SceneOutput {
     pub selection: Option<Vec<SelectionOutput>>,
 }
 
-/// Reads and parses a scene file; schema errors carry the TOML line and column.
+/// Reads and parses a scene file; schema errors carry the TOML line and column. Relative paths inside it are
+/// relative to its folder.
 pub fn load(path: &Path) -> Result<LoadedScene, XtaskError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| XtaskError::Io {
+    let bytes = std::fs::read(path).map_err(|e| XtaskError::Io {
         path: file.clone(),
         message: format!("cannot read the scene file: {e}"),
     })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse(&text, &file, dir)
+    parse(&utf8(bytes, &file)?, &file, dir)
+}
+
+/// Reads and parses a scene from standard input (`scene -`); relative paths inside it are relative to the current
+/// directory.
+pub fn load_stdin() -> Result<LoadedScene, XtaskError> {
+    let file = "<stdin>".to_string();
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes).map_err(|e| {
+        XtaskError::Io {
+            path: file.clone(),
+            message: format!("cannot read the scene: {e}"),
+        }
+    })?;
+    parse(&utf8(bytes, &file)?, &file, PathBuf::from("."))
+}
+
+/// The scene text, or a schema error naming the line of the first byte that is not UTF-8.
+fn utf8(bytes: Vec<u8>, file: &str) -> Result<String, XtaskError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+        XtaskError::Schema {
+            file: file.to_string(),
+            message: format!(
+                "line {line}, column {column}: the scene is not UTF-8 text (byte 0x{:02x}); save it as UTF-8",
+                bytes[at]
+            ),
+        }
+    })
 }
 
 /// Parses scene text (see [`load`]).
@@ -120,85 +154,186 @@ pub fn parse(text: &str, file: &str, dir: PathBuf) -> Result<LoadedScene, XtaskE
     })
 }
 
-/// Runs every stage the scene asks for, writing the relaxed vesicle mesh to `mesh_out` (`.vtk`, `.vtu` or `.ply`) if
-/// given. All inputs are validated before anything is computed.
-pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOutput, XtaskError> {
-    let ctx = Ctx { file: &loaded.file };
-    let membrane = loaded.scene.membrane.build(&ctx, &loaded.dir)?;
-    let sc = &loaded.scene;
-    let wants_tension = sc.cooling.is_some() || sc.tension.is_some();
-    let wants_vesicle = sc.domain.is_some()
-        || sc.mesh.is_some()
-        || sc.elasticity.is_some()
-        || sc
-            .vesicle
-            .as_ref()
-            .is_some_and(|v| v.reduced_volume.is_some());
-    if sc.vesicle.is_some() && !wants_tension && !wants_vesicle {
+/// Which stages a scene runs.
+struct Stages {
+    phase: bool,
+    tension: bool,
+    vesicle: bool,
+    sweep: bool,
+}
+
+impl Stages {
+    fn of(sc: &Scene) -> Self {
+        Self {
+            phase: sc.phase.is_some(),
+            tension: sc.cooling.is_some() || sc.tension.is_some(),
+            vesicle: sc.domain.is_some()
+                || sc.mesh.is_some()
+                || sc.elasticity.is_some()
+                || sc
+                    .vesicle
+                    .as_ref()
+                    .is_some_and(|v| v.reduced_volume.is_some()),
+            sweep: sc.sweep.is_some(),
+        }
+    }
+}
+
+/// The checks across sections, before anything is built: at least one stage, no section that no stage uses, the
+/// `--mesh-out` folder.
+fn check_sections(
+    ctx: &Ctx,
+    sc: &Scene,
+    st: &Stages,
+    mesh_out: Option<&Path>,
+) -> Result<(), XtaskError> {
+    if sc.membrane.is_none() && (st.phase || st.tension) {
+        let needs = if st.phase {
+            "[phase]"
+        } else {
+            "the tension stage"
+        };
         return Err(ctx.invalid(
-            "vesicle",
-            "given",
-            "no stage uses it: add `[cooling]` for the tension history or `reduced_volume` for a minimisation",
+            "membrane",
+            "missing",
+            format!("{needs} needs a `[membrane]` section with `dppc_wt_percent` or `dppc_mole_fraction`"),
         ));
     }
-    if mesh_out.is_some() && !wants_vesicle {
+    if let Some(v) = &sc.vesicle {
+        if !st.tension && !st.vesicle {
+            return Err(ctx.invalid(
+                "vesicle",
+                "given",
+                "no stage uses it: add `[cooling]` for the tension history or `reduced_volume` for a minimisation",
+            ));
+        }
+        if let (Some(d), false) = (v.diameter_um, st.tension) {
+            return Err(ctx.invalid(
+                "vesicle.diameter_um",
+                d,
+                "is used only by the tension stage (`[cooling]` or `[tension]`), which this scene does not run: \
+                 remove it",
+            ));
+        }
+    }
+    if sc.properties.is_some() && !st.tension {
         return Err(ctx.invalid(
-            "--mesh-out",
+            "properties",
             "given",
-            "needs a vesicle minimisation in the scene",
+            "is only used by the tension stage: add a `[cooling]` or `[tension]` section",
         ));
     }
-    if sc.selection.is_some() && sc.sweep.is_none() {
+    if sc.selection.is_some() && !st.sweep {
         return Err(ctx.invalid(
             "selection",
             "given",
             "selects among the energies of a sweep: add a `[sweep]` section",
         ));
     }
-    let phase = match &loaded.scene.phase {
-        Some(section) => Some(section.run(&ctx, &membrane)?),
-        None => None,
-    };
-    let tension = if wants_tension {
-        let inputs = tension_stage::TensionInputs {
-            vesicle: sc.vesicle.as_ref(),
-            cooling: sc.cooling.as_ref(),
-            tension: sc.tension.as_ref(),
-            properties: sc.properties.as_ref(),
-        };
-        Some(inputs.run(&ctx, &membrane)?)
-    } else {
-        if sc.properties.is_some() {
+    if !(st.phase || st.tension || st.vesicle || st.sweep) {
+        return Err(ctx.invalid(
+            "scene",
+            "no stage",
+            "asks for no computation: add `[phase]` (phase diagram), `[cooling]` or `[tension]` (tension history), \
+             `[domain]`, `[mesh]`, `[elasticity]` or `vesicle.reduced_volume` (vesicle minimisation), or `[sweep]`",
+        ));
+    }
+    if let Some(p) = mesh_out {
+        if !st.vesicle {
             return Err(ctx.invalid(
-                "properties",
-                "given",
-                "is only used by the tension stage: add a `[cooling]` or `[tension]` section",
+                "--mesh-out",
+                p.display(),
+                "needs a vesicle minimisation in the scene",
             ));
         }
-        None
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        if !dir.is_dir() {
+            return Err(ctx.invalid(
+                "--mesh-out",
+                p.display(),
+                format!(
+                    "its folder {} does not exist: create it first",
+                    dir.display()
+                ),
+            ));
+        }
+        if p.is_dir() {
+            return Err(ctx.invalid("--mesh-out", p.display(), "is a folder: give a file name"));
+        }
+    }
+    Ok(())
+}
+
+/// Runs every stage the scene asks for, writing the relaxed vesicle mesh to `mesh_out` (`.vtk`, `.vtu` or `.ply`) if
+/// given. The sections are checked against each other, and each stage's inputs validated, before anything is
+/// computed; the membrane is built only when a stage needs it.
+pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOutput, XtaskError> {
+    let ctx = Ctx { file: &loaded.file };
+    let sc = &loaded.scene;
+    let st = Stages::of(sc);
+    check_sections(&ctx, sc, &st, mesh_out)?;
+    let membrane = match &sc.membrane {
+        Some(m) if st.phase || st.tension => Some(m.build(&ctx, &loaded.dir)?),
+        Some(_) => {
+            eprintln!(
+                "warning: {}: `[membrane]` is not used by the stages of this scene (vesicle minimisation, sweep) and \
+                 is not read",
+                loaded.file
+            );
+            None
+        }
+        None => None,
     };
-    let vesicle = if wants_vesicle {
-        let inputs = vesicle_stage::VesicleInputs {
-            domain: sc.domain.as_ref(),
-            mesh: sc.mesh.as_ref(),
-            elasticity: sc.elasticity.as_ref(),
-            reduced_volume: sc.vesicle.as_ref().and_then(|v| v.reduced_volume),
-            mesh_out,
-        };
-        Some(inputs.run(&ctx)?)
+    let vesicle_inputs = vesicle_stage::VesicleInputs {
+        domain: sc.domain.as_ref(),
+        mesh: sc.mesh.as_ref(),
+        elasticity: sc.elasticity.as_ref(),
+        reduced_volume: sc.vesicle.as_ref().and_then(|v| v.reduced_volume),
+        mesh_out,
+    };
+    let sweep_inputs = sc.sweep.as_ref().map(|section| sweep_stage::SweepInputs {
+        sweep: section,
+        selection: sc.selection.as_ref(),
+    });
+    // Every stage validated before the first one computes.
+    let vesicle_plan = if st.vesicle {
+        Some(vesicle_inputs.validate(&ctx)?)
     } else {
         None
     };
-    let (sweep, selection) = match &sc.sweep {
-        Some(section) => {
-            let (s, sel) = sweep_stage::SweepInputs {
-                sweep: section,
-                selection: sc.selection.as_ref(),
-            }
-            .run(&ctx)?;
+    let sweep_plan = match &sweep_inputs {
+        Some(s) => Some(s.validate(&ctx)?),
+        None => None,
+    };
+    let phase = match (&sc.phase, &membrane) {
+        (Some(section), Some(m)) => Some(section.run(&ctx, m)?),
+        _ => None,
+    };
+    let tension = match (&membrane, st.tension) {
+        (Some(m), true) => {
+            let inputs = tension_stage::TensionInputs {
+                vesicle: sc.vesicle.as_ref(),
+                cooling: sc.cooling.as_ref(),
+                tension: sc.tension.as_ref(),
+                properties: sc.properties.as_ref(),
+            };
+            Some(inputs.run(&ctx, m)?)
+        }
+        _ => None,
+    };
+    let vesicle = match vesicle_plan {
+        Some(plan) => Some(vesicle_inputs.run(&ctx, &plan)?),
+        None => None,
+    };
+    let (sweep, selection) = match (sweep_inputs, sweep_plan) {
+        (Some(inputs), Some(plan)) => {
+            let (s, sel) = inputs.run(plan)?;
             (Some(s), sel)
         }
-        None => (None, None),
+        _ => (None, None),
     };
     Ok(SceneOutput {
         phase,

@@ -12,7 +12,7 @@
 //! # thickness_over_radius = 1e-4       # t/R, [1e-6, 0.1]
 //! # poisson_ratio = 0.4                # (-1, 0.5)
 //! # shard = "0/1"                      # "i/n": this job's share of the chains (cluster job arrays)
-//! # retry_failed = false               # run points recorded in OUTPUT.failed.csv by an earlier run again
+//! # retry_failed = false               # run points recorded in OUTPUT.failed.csv (OUTPUT being the full file name) by an earlier run again
 //! [selection]
 //! bending_kt = 25.0
 //! line_energy_kt_per_nm = 1.0
@@ -21,7 +21,7 @@
 //! A relative `output` is relative to the working directory (like `--mesh-out`). Each line of the file holds one
 //! point at both resolutions: `energy_over_8pi_b` (fine mesh) and `energy_error_estimate` = |E_fine − E_coarse|
 //! (see `figures::morphology_figures` for the derivation), with the solver's diagnostics. Failed points are reported
-//! in the JSON (`"status": "failed"` with the error), not written to `output` but recorded in `OUTPUT.failed.csv`
+//! in the JSON (`"status": "failed"` with the error), not written to `output` but recorded in `OUTPUT.failed.csv (OUTPUT being the full file name)`
 //! (`morphology::sweep::failures_path`), and not run again unless `retry_failed = true`; the selection leaves out every (φs, v̄) at
 //! which an α is missing instead of choosing among the others.
 
@@ -30,14 +30,16 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use morphology::{
-    sweep::{PointOutcome, SweepPoint},
+    sweep::{Continuation, PointOutcome, SweepOptions, SweepPoint},
     LineEnergyScale,
 };
 
-use super::Ctx;
+use super::{vesicle_stage::check_outline_fits, Ctx};
 use crate::{
     error::XtaskError,
-    figures::morphology_figures::{read_rows, run_sweep, selections, PointSettings, POISSON_RATIO},
+    figures::morphology_figures::{
+        read_rows, run_sweep, selections, value_columns, PointSettings, POISSON_RATIO,
+    },
 };
 
 /// `[sweep]`.
@@ -108,7 +110,7 @@ pub struct SweepOutput {
     pub done: usize,
     /// Points already in the file.
     pub skipped: usize,
-    /// Points that failed (not written to the results; recorded in `OUTPUT.failed.csv`).
+    /// Points that failed (not written to the results; recorded in `OUTPUT.failed.csv (OUTPUT being the full file name)`).
     pub failed: usize,
     /// Every point of this shard.
     pub points: Vec<SweepPointOutput>,
@@ -182,12 +184,18 @@ fn parse_shard(ctx: &Ctx, text: &str) -> Result<(usize, usize), XtaskError> {
     Ok((i, n))
 }
 
+/// The validated inputs of a sweep.
+pub(crate) struct SweepPlan {
+    points: Vec<SweepPoint>,
+    settings: PointSettings,
+    shard: (usize, usize),
+    scale: Option<LineEnergyScale>,
+}
+
 impl SweepInputs<'_> {
-    /// Validates every key, then runs (or resumes) the sweep and the selection.
-    pub(crate) fn run(
-        &self,
-        ctx: &Ctx,
-    ) -> Result<(SweepOutput, Option<Vec<SelectionOutput>>), XtaskError> {
+    /// Validates every key (the output file included: it must be a results file of this sweep or not exist),
+    /// without computing or writing.
+    pub(crate) fn validate(&self, ctx: &Ctx) -> Result<SweepPlan, XtaskError> {
         let s = self.sweep;
         check_list(
             ctx,
@@ -274,6 +282,15 @@ impl SweepInputs<'_> {
             }
             None => None,
         };
+        for (i, &alpha) in s.alphas.iter().enumerate() {
+            for (j, &phi) in s.solid_area_fractions.iter().enumerate() {
+                check_outline_fits(
+                    ctx,
+                    (&format!("sweep.alphas[{i}]"), alpha),
+                    (&format!("sweep.solid_area_fractions[{j}]"), phi),
+                )?;
+            }
+        }
         let points = morphology::sweep::grid(
             &s.alphas,
             &s.solid_area_fractions,
@@ -285,6 +302,34 @@ impl SweepInputs<'_> {
             poisson_ratio: nu,
             coarse_facets: coarse,
         };
+        let options = SweepOptions {
+            value_columns: value_columns(),
+            settings: settings.columns(),
+            shard,
+            continuation: Continuation::Inflating,
+            retry_failed: false,
+        };
+        morphology::sweep::check_results_file(&s.output, &options)?;
+        Ok(SweepPlan {
+            points,
+            settings,
+            shard,
+            scale,
+        })
+    }
+
+    /// Runs (or resumes) the sweep and the selection of a validated plan ([`Self::validate`]).
+    pub(crate) fn run(
+        &self,
+        plan: SweepPlan,
+    ) -> Result<(SweepOutput, Option<Vec<SelectionOutput>>), XtaskError> {
+        let s = self.sweep;
+        let SweepPlan {
+            points,
+            settings,
+            shard,
+            scale,
+        } = plan;
         let report = run_sweep(
             "sweep",
             &points,
@@ -293,7 +338,7 @@ impl SweepInputs<'_> {
             shard,
             s.retry_failed.unwrap_or(false),
         )?;
-        let rows = read_rows(&s.output, &points)?;
+        let rows = read_rows(&s.output, &points, &settings)?;
         let find = |p: &SweepPoint| rows.iter().find(|r| r.point.key() == p.key());
         let (done, skipped, failed) = report.counts();
         let out_points = report

@@ -43,7 +43,7 @@ pub struct CoolingSection {
     /// Duration of the tail, minutes (default 5 time constants).
     pub tail_minutes: Option<f64>,
     /// A table of `[time_s, temperature_c]` rows, piecewise linear; replaces the ramp keys.
-    pub table: Option<Vec<[f64; 2]>>,
+    pub table: Option<Vec<Vec<f64>>>,
 }
 
 /// `[tension]`: solver and model switches.
@@ -253,7 +253,7 @@ impl TensionInputs<'_> {
                         .map_err(tension::TensionError::from)?,
                 })
             })
-            .map_err(|e| ctx.invalid("cooling", "", e.to_string()))?;
+            .map_err(|e| ctx.invalid("cooling", "the program", e.to_string()))?;
         let opts = SolverOptions {
             rtol,
             output_points,
@@ -267,20 +267,9 @@ impl TensionInputs<'_> {
 
     fn cooling_program(&self, ctx: &Ctx) -> Result<CoolingProgram, XtaskError> {
         let c = self.cooling.cloned().unwrap_or_default();
-        let wrap = |e: tension::TensionError| ctx.invalid("cooling", "", e.to_string());
+        let wrap = |e: tension::TensionError| ctx.invalid("cooling", "the program", e.to_string());
         if let Some(table) = &c.table {
-            for (key, v) in [
-                ("cooling.rate_c_per_min", c.rate_c_per_min),
-                ("cooling.start_c", c.start_c),
-                ("cooling.end_c", c.end_c),
-                ("cooling.hold_c", c.hold_c),
-            ] {
-                if let Some(v) = v {
-                    return Err(ctx.invalid(key, v, "cannot be combined with `cooling.table`"));
-                }
-            }
-            let pts: Vec<(f64, f64)> = table.iter().map(|r| (r[0], r[1])).collect();
-            return CoolingProgram::table(&pts).map_err(wrap);
+            return table_program(ctx, &c, table);
         }
         let rate = ctx.in_open(
             "cooling.rate_c_per_min",
@@ -315,6 +304,14 @@ impl TensionInputs<'_> {
             ));
         }
         if let Some(tau) = c.tail_time_constant_minutes {
+            if let Some(m) = c.hold_minutes {
+                return Err(ctx.invalid(
+                    "cooling.hold_minutes",
+                    m,
+                    "cannot be combined with `cooling.tail_time_constant_minutes`: a program ends in a hold or in \
+                     an exponential tail, not both",
+                ));
+            }
             let tau = ctx.in_open("cooling.tail_time_constant_minutes", tau, 0.0, 1e4)?;
             let tail = ctx.in_open(
                 "cooling.tail_minutes",
@@ -345,4 +342,81 @@ impl TensionInputs<'_> {
         }
         CoolingProgram::linear_ramp(start, end, rate).map_err(wrap)
     }
+}
+
+/// Valid temperatures of a cooling program, °C (the range of `cooling.start_c`).
+const TEMPERATURE_RANGE_C: (f64, f64) = (-20.0, 100.0);
+
+/// `cooling.table`: every row checked (two fields, times from 0 strictly increasing, temperatures in range), the
+/// ramp, hold and tail keys refused beside it.
+fn table_program(
+    ctx: &Ctx,
+    c: &CoolingSection,
+    table: &[Vec<f64>],
+) -> Result<CoolingProgram, XtaskError> {
+    for (key, v) in [
+        ("cooling.rate_c_per_min", c.rate_c_per_min),
+        ("cooling.start_c", c.start_c),
+        ("cooling.end_c", c.end_c),
+        ("cooling.hold_c", c.hold_c),
+        ("cooling.hold_minutes", c.hold_minutes),
+        (
+            "cooling.tail_time_constant_minutes",
+            c.tail_time_constant_minutes,
+        ),
+        ("cooling.tail_minutes", c.tail_minutes),
+    ] {
+        if let Some(v) = v {
+            return Err(ctx.invalid(key, v, "cannot be combined with `cooling.table`"));
+        }
+    }
+    if table.len() < 2 {
+        return Err(ctx.invalid(
+            "cooling.table",
+            format!("{} rows", table.len()),
+            "needs at least 2 rows [time_s, temperature_c]",
+        ));
+    }
+    let (lo, hi) = TEMPERATURE_RANGE_C;
+    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(table.len());
+    for (i, row) in table.iter().enumerate() {
+        let shown = format!("{row:?}");
+        let &[t, temp] = row.as_slice() else {
+            return Err(ctx.invalid(
+                &format!("cooling.table[{i}]"),
+                shown,
+                format!(
+                    "has {} fields; each row is [time_s, temperature_c]",
+                    row.len()
+                ),
+            ));
+        };
+        let time_ok = if i == 0 {
+            t == 0.0
+        } else {
+            t.is_finite() && t > pts[i - 1].0
+        };
+        if !time_ok {
+            let rule = if i == 0 {
+                "the first time must be exactly 0 s".to_string()
+            } else {
+                format!(
+                    "times must be finite and strictly increasing (row {} has {} s)",
+                    i - 1,
+                    pts[i - 1].0
+                )
+            };
+            return Err(ctx.invalid(&format!("cooling.table[{i}].time_s"), t, rule));
+        }
+        if !(temp.is_finite() && (lo..=hi).contains(&temp)) {
+            return Err(ctx.invalid(
+                &format!("cooling.table[{i}].temperature_c"),
+                temp,
+                format!("must be a finite temperature in [{lo}, {hi}] °C"),
+            ));
+        }
+        pts.push((t, temp));
+    }
+    CoolingProgram::table(&pts)
+        .map_err(|e| ctx.invalid("cooling.table", "the table", e.to_string()))
 }

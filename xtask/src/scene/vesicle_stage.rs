@@ -116,6 +116,17 @@ pub struct MeshConvergenceOutput {
     pub energy_error_estimate: f64,
 }
 
+/// The validated inputs of the minimisation.
+pub(crate) struct VesiclePlan {
+    phi: f64,
+    alpha: f64,
+    v: f64,
+    facets: usize,
+    refinements: Vec<f64>,
+    t: f64,
+    nu: f64,
+}
+
 pub(crate) struct VesicleInputs<'a> {
     pub domain: Option<&'a DomainSection>,
     pub mesh: Option<&'a MeshSection>,
@@ -125,7 +136,8 @@ pub(crate) struct VesicleInputs<'a> {
 }
 
 impl VesicleInputs<'_> {
-    pub(crate) fn run(&self, ctx: &Ctx) -> Result<VesicleOutput, XtaskError> {
+    /// Checks every key (and that the solid outline fits on the vesicle) without computing.
+    pub(crate) fn validate(&self, ctx: &Ctx) -> Result<VesiclePlan, XtaskError> {
         let d = self.domain.cloned().unwrap_or_default();
         let phi = ctx.in_closed(
             "domain.solid_area_fraction",
@@ -134,6 +146,13 @@ impl VesicleInputs<'_> {
             0.3,
         )?;
         let alpha = ctx.in_closed("domain.alpha", d.alpha.unwrap_or(1.0), 1.0, 3.5)?;
+        if phi > 0.0 {
+            check_outline_fits(
+                ctx,
+                ("domain.alpha", alpha),
+                ("domain.solid_area_fraction", phi),
+            )?;
+        }
         let v = self.reduced_volume.ok_or_else(|| {
             ctx.invalid(
                 "vesicle.reduced_volume",
@@ -203,6 +222,28 @@ impl VesicleInputs<'_> {
                 ));
             }
         }
+        Ok(VesiclePlan {
+            phi,
+            alpha,
+            v,
+            facets,
+            refinements,
+            t,
+            nu,
+        })
+    }
+
+    /// Runs the minimisation of a validated plan ([`Self::validate`]).
+    pub(crate) fn run(&self, ctx: &Ctx, plan: &VesiclePlan) -> Result<VesicleOutput, XtaskError> {
+        let VesiclePlan {
+            phi,
+            alpha,
+            v,
+            facets,
+            ref refinements,
+            t,
+            nu,
+        } = *plan;
         let start = Instant::now();
         let compute =
             |e: minimize::MinimizeError| XtaskError::Compute(format!("vesicle minimisation: {e}"));
@@ -263,7 +304,7 @@ impl VesicleInputs<'_> {
                 levels.push(level(&r, 1.0, seconds));
             }
             let mut last: Option<minimize::Relaxation> = None;
-            for &s in &refinements {
+            for &s in refinements {
                 let fine = spec
                     .uniformly_refined(s)
                     .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
@@ -408,4 +449,41 @@ fn unflatten(x: &[f64]) -> Vec<nalgebra::Vector3<f64>> {
     x.chunks_exact(3)
         .map(|c| nalgebra::Vector3::new(c[0], c[1], c[2]))
         .collect()
+}
+
+/// The solid outline of (α, φs) must fit on the composite vesicle's flat top: checked by building its mesh at the
+/// coarsest target (the fit depends on α and φs only, `mesh::composite_vesicle`), so that a pair of values that are
+/// each in range but do not fit together is a range error naming both keys, before anything is computed.
+pub(crate) fn check_outline_fits(
+    ctx: &Ctx,
+    (alpha_key, alpha): (&str, f64),
+    (phi_key, phi): (&str, f64),
+) -> Result<(), XtaskError> {
+    let fits = |phi: f64| {
+        !matches!(
+            mesh::composite_vesicle(&mesh::CompositeSpec::new(alpha, phi, 200)),
+            Err(mesh::MeshError::OutlineDoesNotFit { .. })
+        )
+    };
+    if fits(phi) {
+        return Ok(());
+    }
+    // The largest φs that fits at this α (bisection on the same check), for the message.
+    let (mut lo, mut hi) = (0.001, phi);
+    for _ in 0..12 {
+        let mid = 0.5 * (lo + hi);
+        if fits(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Err(ctx.invalid(
+        &format!("{phi_key} with {alpha_key}"),
+        format!("{phi} with {alpha}"),
+        format!(
+            "the solid outline does not fit on the vesicle: at {alpha_key} = {alpha}, {phi_key} must be below about \
+             {lo:.3}; reduce either value"
+        ),
+    ))
 }
