@@ -46,6 +46,9 @@ pub enum XtaskError {
     /// Surface Evolver could not be found, run or read.
     #[error("Surface Evolver: {0}")]
     Evolver(#[from] elastic::evolver::EvolverError),
+    /// A sweep's results file: refused (another program's file, or one another run is writing) or unreadable.
+    #[error(transparent)]
+    Sweep(#[from] morphology::MorphologyError),
 }
 
 impl XtaskError {
@@ -53,10 +56,12 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Schema { .. } | XtaskError::Invalid { .. } | XtaskError::Usage(_) => 2,
+            XtaskError::Sweep(e) if e.is_refusal() => 2,
             XtaskError::Io { .. }
             | XtaskError::Phase(_)
             | XtaskError::Compute(_)
-            | XtaskError::Evolver(_) => 1,
+            | XtaskError::Evolver(_)
+            | XtaskError::Sweep(_) => 1,
         }
     }
 }
