@@ -185,7 +185,10 @@ impl TensionSolution {
     }
 
     /// Dense output: u(t) from the cubic Hermite interpolant of the accepted steps (fourth-order
-    /// accurate in the step size). `None` outside [0, end].
+    /// accurate in the step size where the step resolves the relaxation, k''h of order 1 or
+    /// less; on a stiff step, k''h >> 1, it can overshoot by k'' times the strain's permitted
+    /// error, which is why the peak and maximum use [`TensionSolution::max_strain`]'s accurate
+    /// points instead). `None` outside [0, end].
     pub fn strain_at(&self, time_s: f64) -> Option<f64> {
         let first = self.records.first()?;
         let last = self.records.last()?;
