@@ -507,3 +507,22 @@ pub(crate) fn drive(
     }
     Ok(run.finish(stepper.name()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search finds an interior maximum to its 1e-6 bracket, and a maximum at either end.
+    #[test]
+    fn golden_maximum_finds_interior_and_end_maxima() {
+        let (x, fx) = golden_maximum(-3.0, 2.0, |x| Ok(-(x - 0.7f64).powi(2) + 5.0)).unwrap();
+        assert!(
+            (x - 0.7).abs() < 1e-6 && (fx - 5.0).abs() < 1e-12,
+            "{x} {fx}"
+        );
+        let (x, _) = golden_maximum(-3.0, 2.0, Ok).unwrap();
+        assert!((x - 2.0).abs() < 1e-6, "{x}");
+        let (x, _) = golden_maximum(-3.0, 2.0, |x| Ok(-x)).unwrap();
+        assert!((x + 3.0).abs() < 1e-6, "{x}");
+    }
+}
