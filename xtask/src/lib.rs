@@ -6,6 +6,7 @@
 pub mod error;
 pub mod evolver_relax;
 pub mod figures;
+pub mod mesh_out;
 mod output;
 pub mod peers;
 mod plot;

@@ -52,6 +52,18 @@ fn reproduce_figures_writes_data_and_report() {
             "{stem}.svg has labels"
         );
     }
+    // The Figure S5 meshes as VTK XML beside the pictures, with the labels and every mesh field.
+    for alpha in ["1.0", "1.4", "2.1", "3.5"] {
+        let name = format!("figS5_alpha{alpha}_phi0.08.vtu");
+        let vtu = std::fs::read_to_string(dir.join(&name)).unwrap();
+        assert!(vtu.contains(r#"Name="region""#), "{name}");
+        for (field, _) in xtask::mesh_out::VERTEX_FIELDS {
+            assert!(
+                vtu.contains(&format!(r#"Name="{field}""#)),
+                "{name}: {field}"
+            );
+        }
+    }
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     assert!(report.contains("x_A at 34 °C"));
     assert!(report.contains("k'' (1/s), D = 30 µm"));

@@ -296,7 +296,7 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
     assert!(ves["newton_step"].as_f64().unwrap() < 1e-9);
     assert!(ves["lowest_eigenvalue"].as_f64().unwrap() > 0.0);
     let vtk = std::fs::read_to_string(&mesh_out).unwrap();
-    assert!(vtk.starts_with("# vtk DataFile") && vtk.contains("mean_curvature"));
+    assert!(vtk.starts_with("# vtk DataFile") && vtk.contains("DATASET UNSTRUCTURED_GRID"));
     std::fs::remove_file(&mesh_out).unwrap();
     // The issue's `--mesh-out FILE.vtu`: the same mesh as VTK XML.
     let vtu_out = mesh_out.with_extension("vtu");
@@ -306,8 +306,22 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
     );
     let vtu = std::fs::read_to_string(&vtu_out).unwrap();
     assert!(vtu.starts_with("<?xml") && vtu.contains(r#"type="UnstructuredGrid""#));
-    assert!(vtu.contains(r#"Name="mean_curvature""#) && vtu.contains(r#"Name="angle_deficit""#));
+    for (name, _) in xtask::mesh_out::VERTEX_FIELDS {
+        assert!(vtu.contains(&format!(r#"Name="{name}""#)), "{name}");
+        assert!(vtk.contains(&format!("SCALARS {name} double 1")), "{name}");
+    }
     std::fs::remove_file(&vtu_out).unwrap();
+    // A name without a mesh extension gets `.vtu`, the default format.
+    let bare = mesh_out.with_extension("");
+    scene_json_with(
+        "fluid-vesicle-prolate.toml",
+        &["--mesh-out".as_ref(), bare.as_os_str()],
+    );
+    assert!(!bare.exists());
+    let default = mesh_out.with_extension("vtu");
+    let vtu = std::fs::read_to_string(&default).unwrap();
+    assert!(vtu.contains(r#"Name="bending_energy_density_b_per_r2""#));
+    std::fs::remove_file(&default).unwrap();
 }
 
 /// `[mesh] refinements`: the base mesh and a uniformly refined one (s = 1.5, about 2.25 times the facets), and the

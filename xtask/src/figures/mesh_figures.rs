@@ -12,8 +12,14 @@ use crate::{
 
 use super::Options;
 
+/// The file name of the Figure S5 mesh at α, φs, e.g. `figS5_alpha1.4_phi0.08.vtu`.
+pub(super) fn s5_mesh_file(alpha: f64, phi: f64) -> String {
+    format!("figS5_alpha{alpha:?}_phi{phi:?}.vtu")
+}
+
 /// The initial (unrelaxed) composite meshes for α = 1.0, 1.4, 2.1, 3.5 at φs = 0.08, coloured by phase, with the
-/// facet counts and the checks of the protocol in the report.
+/// facet counts and the checks of the protocol in the report; each mesh is also written as a `.vtu` file
+/// ([`s5_mesh_file`]) with the fields of [`crate::mesh_out`].
 pub(super) fn fig_s5(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
     let alphas = [1.0, 1.4, 2.1, 3.5];
     let phi = 0.08;
@@ -57,6 +63,17 @@ pub(super) fn fig_s5(opts: &Options, report: &mut Report) -> Result<(), XtaskErr
             zmax,
             on_outline
         ));
+        // The mesh itself, for ParaView and meshio (its flat top is the solid's unstrained reference).
+        let setup = crate::mesh_out::ElasticSetup {
+            reference: cm.reference_positions.clone(),
+            parameters: elastic::Parameters::default(),
+        };
+        crate::mesh_out::write(
+            &opts.out.join(s5_mesh_file(alpha, phi)),
+            s,
+            &elastic::flatten(s.positions()),
+            &setup,
+        )?;
         meshes.push(cm);
     }
     let fields: Vec<Vec<f64>> = meshes
@@ -104,7 +121,8 @@ pub(super) fn fig_s5(opts: &Options, report: &mut Report) -> Result<(), XtaskErr
         "Figure S5: composite-vesicle meshes (SI section 4, steps 1-4)",
         format!(
             "Unrelaxed meshes: flat top (the unstrained solid reference), hemispherical bottom, outline of eq M1 \
-             with a graded band, solid facets inside.\n\n{rows}"
+             with a graded band, solid facets inside. The meshes are in {} (VTK XML, for ParaView or meshio).\n\n{rows}",
+            alphas.map(|a| format!("`{}`", s5_mesh_file(a, phi))).join(", ")
         ),
     );
     Ok(())

@@ -1375,6 +1375,21 @@ pub(super) fn fig_s3(opts: &Options, report: &mut Report) -> Result<(), XtaskErr
             .zip(&star)
             .map(|(d, a)| if *a > 0.0 { 3.0 * d / a } else { 0.0 })
             .collect();
+        let setup = crate::mesh_out::ElasticSetup {
+            reference: r.mesh.reference_positions.clone(),
+            parameters: elastic::Parameters {
+                young_modulus: r.young_modulus,
+                poisson_ratio: settings.poisson_ratio,
+                ..elastic::Parameters::default()
+            },
+        };
+        let vtu = format!("figS3_alpha{alpha:?}_phi0.08.vtu");
+        crate::mesh_out::write(
+            &opts.out.join(vtu),
+            &r.mesh.surface,
+            &r.outcome.state.x,
+            &setup,
+        )?;
         let l = &r.mesh.boundary_loop;
         let lines: Vec<[u32; 2]> = (0..l.len()).map(|i| [l[i], l[(i + 1) % l.len()]]).collect();
         relaxed.push((alpha, s, h, k, lines, r.report));

@@ -193,25 +193,34 @@ impl VesicleInputs<'_> {
             -1.0,
             0.5,
         )?;
-        if let Some(p) = self.mesh_out {
-            let ext = p.extension().and_then(|x| x.to_str()).unwrap_or("");
-            if !matches!(ext, "vtk" | "vtu" | "ply") {
-                return Err(ctx.invalid(
-                    "--mesh-out",
-                    p.display(),
-                    "the relaxed mesh is written as legacy VTK (`.vtk`), VTK XML (`.vtu`; both open in ParaView) or PLY (`.ply`)",
-                ));
-            }
-        }
+        let mesh_out =
+            match self.mesh_out {
+                Some(p) => Some(crate::mesh_out::resolve(p).ok_or_else(|| {
+                    ctx.invalid("--mesh-out", p.display(), crate::mesh_out::VALID)
+                })?),
+                None => None,
+            };
         let start = Instant::now();
         let compute =
             |e: minimize::MinimizeError| XtaskError::Compute(format!("vesicle minimisation: {e}"));
         let mut levels = Vec::new();
-        let (surface, x, report, outcome, iterations, exact_fallback) = if phi == 0.0 {
+        let (surface, x, report, outcome, iterations, exact_fallback, setup) = if phi == 0.0 {
             let (surface, problem, outcome) = relax_fluid(facets, v).map_err(compute)?;
             let report = problem.report(&outcome.state.x).map_err(compute)?;
             let it = outcome.iterations;
-            (surface, outcome.state.x.clone(), report, outcome, it, None)
+            let setup = crate::mesh_out::ElasticSetup {
+                reference: surface.positions().to_vec(),
+                parameters: elastic::Parameters::default(),
+            };
+            (
+                surface,
+                outcome.state.x.clone(),
+                report,
+                outcome,
+                it,
+                None,
+                setup,
+            )
         } else {
             let spec = mesh::CompositeSpec::new(alpha, phi, facets);
             let h0 = spec
@@ -275,6 +284,14 @@ impl VesicleInputs<'_> {
             drop(last);
             let x = r.outcome.state.x.clone();
             let fallback = r.exact_fallback.clone();
+            let setup = crate::mesh_out::ElasticSetup {
+                reference: r.mesh.reference_positions.clone(),
+                parameters: elastic::Parameters {
+                    young_modulus: r.young_modulus,
+                    poisson_ratio: nu,
+                    ..elastic::Parameters::default()
+                },
+            };
             (
                 r.mesh.surface.clone(),
                 x,
@@ -282,6 +299,7 @@ impl VesicleInputs<'_> {
                 r.outcome,
                 r.iterations,
                 fallback,
+                setup,
             )
         };
         let mesh_convergence = if levels.is_empty() {
@@ -298,8 +316,9 @@ impl VesicleInputs<'_> {
                 energy_error_estimate: r.error_estimate,
             })
         };
-        if let Some(p) = self.mesh_out {
-            write_mesh(p, &surface, &x)?;
+        if let Some(p) = &mesh_out {
+            crate::mesh_out::write(p, &surface, &x, &setup)?;
+            eprintln!("[vesicle] wrote the relaxed mesh to {}", p.display());
         }
         let VesicleReport {
             energy_over_8pi_b,
@@ -361,46 +380,6 @@ fn relax_fluid(
         .set_positions(&unflatten(&outcome.state.x))
         .map_err(mesh_err)?;
     Ok((relaxed, problem, outcome))
-}
-
-/// Writes the relaxed mesh with its mean and Gaussian curvature and phase labels.
-fn write_mesh(path: &Path, surface: &mesh::Surface, x: &[f64]) -> Result<(), XtaskError> {
-    let io = |e: String| XtaskError::Io {
-        path: path.display().to_string(),
-        message: format!("cannot write the mesh: {e}"),
-    };
-    let mut s = surface.clone();
-    s.set_positions(&unflatten(x))
-        .map_err(|e| io(e.to_string()))?;
-    let h = s.mean_curvature_cotangent();
-    let k = s.angle_deficits();
-    let solid: Vec<f64> = s
-        .regions()
-        .iter()
-        .map(|r| if *r == mesh::Region::Solid { 1.0 } else { 0.0 })
-        .collect();
-    let point = [
-        mesh::io::Field {
-            name: "mean_curvature",
-            values: &h,
-        },
-        mesh::io::Field {
-            name: "angle_deficit",
-            values: &k,
-        },
-    ];
-    let cell = [mesh::io::Field {
-        name: "solid",
-        values: &solid,
-    }];
-    let mut buf = Vec::new();
-    let res = match path.extension().and_then(|e| e.to_str()) {
-        Some("ply") => mesh::io::write_ply(&mut buf, &s, &point, &cell),
-        Some("vtu") => mesh::io::write_vtu(&mut buf, &s, &point, &cell),
-        _ => mesh::io::write_vtk(&mut buf, &s, &point, &cell),
-    };
-    res.map_err(|e| io(e.to_string()))?;
-    crate::output::write_atomic(path, &buf)
 }
 
 /// Vertex positions from flat coordinates (the inverse of `elastic::flatten`).
