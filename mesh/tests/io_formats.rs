@@ -4,6 +4,7 @@
 
 use mesh::io::{read_fe, read_ply, write_fe, write_vtk, FeOptions, Field};
 use mesh::{composite_vesicle, CompositeSpec, MeshError, Region, Surface};
+use proptest::prelude::*;
 
 fn composite() -> mesh::CompositeMesh {
     composite_vesicle(&CompositeSpec::new(1.4, 0.08, 1500)).unwrap()
@@ -435,4 +436,42 @@ fn fe_reads_a_hand_written_cube_with_comments_and_attributes() {
         read_fe(open_loop.as_bytes()),
         Err(MeshError::Parse { line: 38, .. })
     ));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Bad input is an error, never a panic or a hang: any prefix of a binary PLY or of a
+    /// datafile, with any byte changed.
+    #[test]
+    fn damaged_ply_and_fe_files_are_errors_not_panics(
+        cut in 0.0f64..1.0,
+        at in 0.0f64..1.0,
+        byte in any::<u8>(),
+    ) {
+        let s = mesh::icosphere(1).unwrap();
+        let mut fe = Vec::new();
+        write_fe(&mut fe, &s, None, &FeOptions::default()).unwrap();
+        for file in [binary_ply(&s, false, Float::F32, Index::UcharInt), fe, CUBE_FE.as_bytes().to_vec()] {
+            let mut damaged = file[..(cut * file.len() as f64) as usize].to_vec();
+            if !damaged.is_empty() {
+                let k = ((at * damaged.len() as f64) as usize).min(damaged.len() - 1);
+                damaged[k] = byte;
+            }
+            let _ = read_ply(&damaged[..]);
+            let _ = read_fe(&damaged[..]);
+        }
+    }
+}
+
+#[test]
+fn a_huge_element_without_properties_is_read_past_and_an_empty_mesh_is_an_error() {
+    let tetra = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+        property float z\nelement junk 18446744073709551615\nelement face 4\n\
+        property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n\
+        3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    assert_eq!(read_ply(tetra.as_bytes()).unwrap().n_facets(), 4);
+    let empty = b"ply\nformat binary_big_endian 1.0\nelement vertex 0\nproperty float x\n\
+        property float y\nproperty float z\nend_header\n";
+    assert!(matches!(read_ply(&empty[..]), Err(MeshError::Parse { .. })));
 }

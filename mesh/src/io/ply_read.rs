@@ -331,6 +331,11 @@ fn read_body(elements: &[Element], src: &mut dyn Source) -> Result<Surface> {
                 }
             }
         }
+        if el.properties.is_empty() {
+            // Nothing to read (binary) or one empty line each (ASCII): read past without
+            // counting through a huge declared count.
+            continue;
+        }
         for i in 0..el.count {
             src.begin(&el.name, i)?;
             let mut xyz = [0.0; 3];
@@ -379,6 +384,9 @@ fn read_body(elements: &[Element], src: &mut dyn Source) -> Result<Surface> {
                 _ => {}
             }
         }
+    }
+    if positions.is_empty() || triangles.is_empty() {
+        return Err(perr("PLY", 0, "no vertices or no faces"));
     }
     Surface::new(positions, triangles, regions)
 }
