@@ -27,11 +27,18 @@
 //! a run that exceeds it, produces non-finite numbers or whose energy explodes is recorded as a
 //! timeout or a blow-up, never as a number.
 //!
-//! The datafile (`mesh::io::write_fe`), the command script and Evolver's full output of every point
-//! are kept in `DIR/minimizer_vs_evolver/<point>/` for inspection and re-runs.
+//! Evolver runs through `elastic`'s driver ([`elastic::evolver::Evolver`]); the datafile
+//! (`mesh::io::write_fe`), the command script and Evolver's full output of every point are kept in
+//! `DIR/minimizer_vs_evolver/<point>/` (`start.fe`, `commands.cmd`, `evolver.log`) for inspection
+//! and re-runs.
+//!
+//! The sections: points (the point sets and the shared start), scripts (Evolver's
+//! protocol, datafile and command scripts), process (one Evolver run), parse (its output), runs
+//! (both programs on one point), cross (the cross-starts), tables (markdown and CSV) and cli.
 //!
 //! `--cross-start` asks whether each program's final state is a converged state of the other
-//! (the benchmark asks for our energy within 1 % of Evolver's where it converges). After the comparison of a point:
+//! (the benchmark asks for our energy within 1 % of Evolver's where it converges). After the
+//! comparison of a point:
 //! 1. *Evolver from our minimum*: our final positions, with the same flat reference (form factors)
 //!    and targets, are written as a datafile at the target Y and Evolver runs only its final stage,
 //!    up to [`EvolverProtocol::final_newton`] `hessian_seek` to the 10⁻⁹ step ([`cross_start_script`]:
