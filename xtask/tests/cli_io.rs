@@ -109,7 +109,7 @@ fn scene_from_standard_input() {
         "dppc_mole_fraction,t_liquidus_c\n0.1,18\n0.25,26\n0.4,32.5\n0.55,36.5\n0.7,38.5\n0.9,40.5\n",
     )
     .unwrap();
-    let text = format!("{PHASE_SCENE}").replace("[phase]", "liquidus_csv = \"liq.csv\"\n[phase]");
+    let text = PHASE_SCENE.replace("[phase]", "liquidus_csv = \"liq.csv\"\n[phase]");
     let mut child = xtask()
         .current_dir(&dir)
         .args(["scene", "-", "--json"])
