@@ -270,3 +270,53 @@ fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
     let _ = std::fs::remove_dir_all(fresh_dir);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A rerun after changing any value-affecting setting computes the point again instead of reporting the old value,
+/// and the old setting's row is still found when it is asked for again.
+#[test]
+fn a_changed_setting_is_recomputed_not_served_stale() {
+    let dir = workdir("settings");
+    let file = dir.join("s.toml");
+    let base = [
+        ("thickness_over_radius", "1e-2"),
+        ("poisson_ratio", "0.4"),
+        ("coarse_facets", "200"),
+    ];
+    let run = |settings: &[(&str, &str)]| -> serde_json::Value {
+        let mut text =
+            "[sweep]\nalphas = [1.0]\nsolid_area_fractions = [0.08]\nreduced_volumes = [0.99]\n\
+                        facets = 400\noutput = \"s.csv\"\n"
+                .to_string();
+        for (k, v) in settings {
+            text.push_str(&format!("{k} = {v}\n"));
+        }
+        std::fs::write(&file, text).unwrap();
+        let out = scene(&dir, &file).output().unwrap();
+        assert_success(&out);
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let counts = |v: &serde_json::Value| {
+        let s = &v["sweep"];
+        (
+            s["done"].as_u64().unwrap() + s["failed"].as_u64().unwrap(),
+            s["skipped"].as_u64().unwrap(),
+        )
+    };
+    assert_eq!(counts(&run(&base)), (1, 0));
+    for (k, changed) in [(0, "2e-2"), (1, "0.3"), (2, "250")] {
+        let mut s = base;
+        s[k].1 = changed;
+        assert_eq!(
+            counts(&run(&s)),
+            (1, 0),
+            "{} = {changed}: computed again",
+            s[k].0
+        );
+    }
+    assert_eq!(
+        counts(&run(&base)),
+        (0, 1),
+        "the original settings' row is still there"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
