@@ -392,6 +392,26 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
         lines[1].ends_with(",\"continuation stuck, at v̄ = 0.99 second line\""),
         "{recorded}"
     );
+    // Python's csv module (what pandas follows) reads the same fields back, the message with its comma in one.
+    if let Ok(out) = Command::new("python3")
+        .args([
+            "-c",
+            "import csv, sys; rows = list(csv.reader(open(sys.argv[1], encoding='utf-8'))); \
+             assert all(len(r) == 7 for r in rows), rows; print(rows[1][6])",
+        ])
+        .arg(&failures)
+        .output()
+    {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout).trim(),
+            "continuation stuck, at v̄ = 0.99 second line"
+        );
+    }
     // A rerun runs nothing: finished points are skipped, failed ones reported from the record.
     let again = run(&pts, &file, &options(), solver, |_| {}).unwrap();
     assert_eq!(again.counts(), (0, 4, 2));
