@@ -1,4 +1,4 @@
-//! Energy + gradient and Hessian assembly on a ~10⁴-facet composite mesh (issue 5, benches).
+//! Energy + gradient and Hessian assembly on a ~10⁴-facet composite mesh.
 //! Peer figure: Surface Evolver ~5 ms for one star_perp energy, ~17 ms energy + gradient on a
 //! 9,680-facet sphere (one core).
 

@@ -1,4 +1,4 @@
-//! Diagnostics (issue 5, item 6): Gauss–Bonnet split, energy split, vertex densities.
+//! Diagnostics: Gauss–Bonnet split, energy split, vertex densities.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Surface Evolver agreement on the same mesh (issue 5, acceptance 4): bending (after the factor
+//! Surface Evolver agreement on the same mesh: bending (after the factor
 //! 2B), strain, areas and volume, values and gradients, to 1e-9 relative, on a sphere and on a
 //! perturbed composite mesh. Skipped, with a printed reason, where `evolver-nox-d` is absent.
 

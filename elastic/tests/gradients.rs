@@ -1,4 +1,4 @@
-//! Exact gradients and Hessians (issue 5, acceptance 1): gradients equal central finite
+//! Exact gradients and Hessians: gradients equal central finite
 //! differences and Hessian-vector products equal finite differences of the gradient, for every
 //! term and for the sum, on randomly perturbed meshes.
 

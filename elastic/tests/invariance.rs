@@ -1,4 +1,4 @@
-//! Invariances (issue 5, acceptance 2): energies invariant under translations and rotations to
+//! Invariances: energies invariant under translations and rotations to
 //! 1e-12 relative; bending energy invariant under uniform scaling.
 
 mod common;

@@ -1,5 +1,5 @@
 //! Sphere: bending energy → 8πB at second order on icospheres, both discretisations
-//! (issue 5, acceptance 3; eqs M2/M3 normalised as (B/2)∫(2H)² dA).
+//! (eqs M2/M3 normalised as (B/2)∫(2H)² dA).
 
 use elastic::{flatten, BendingEnergy, Functional, StarKind};
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Strain energy closed forms (issue 5, acceptance 3; eq S6A / Surface Evolver `linear_elastic`).
+//! Strain energy closed forms (eq S6A, Surface Evolver's `linear_elastic`).
 
 mod common;
 

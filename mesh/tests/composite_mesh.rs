@@ -115,7 +115,7 @@ fn outline_facets(m: &mesh::CompositeMesh) -> (f64, f64) {
     (s.min_angle_of(touching).to_degrees(), worst_edge)
 }
 
-/// Acceptance bound on the minimum angle of the facets touching the outline (issue 4).
+/// Acceptance bound on the minimum angle of the facets touching the outline.
 const OUTLINE_MIN_ANGLE_DEG: f64 = 25.0;
 
 #[test]
@@ -271,7 +271,7 @@ fn reference_metric_is_the_flat_unstrained_solid() {
     );
 }
 
-/// Uniform refinement for convergence studies (issue 6, "Mesh convergence"): every edge
+/// Uniform refinement for convergence studies: every edge
 /// target is divided by s, so the facet count grows by about s² (the band included, unlike
 /// a refinement of the background alone) and the outline edge is h0/s.
 #[test]

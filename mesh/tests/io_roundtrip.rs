@@ -4,8 +4,6 @@
 
 use mesh::io::{read_fe, read_obj, read_ply, write_fe, write_ply, write_vtu, FeOptions, Field};
 use mesh::{composite_vesicle, geometry, icosphere, CompositeSpec, Surface};
-use std::path::PathBuf;
-use std::process::Command;
 
 fn composite() -> mesh::CompositeMesh {
     composite_vesicle(&CompositeSpec::new(2.1, 0.04, 2000)).unwrap()
@@ -165,45 +163,29 @@ fn vtu_carries_points_triangles_and_fields_exactly() {
     assert!(matches!(markup, Err(mesh::MeshError::Parse { .. })));
 }
 
-fn evolver() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join("evolver-nox-d"))
-        .find(|p| p.is_file())
+fn evolver() -> Option<elastic::evolver::Evolver> {
+    elastic::evolver::Evolver::find().ok()
 }
 
 /// Loads `fe` in Surface Evolver and prints facet count, area, volume and the given quantities.
-fn run_evolver(exe: &PathBuf, fe: &str, quantities: &[&str], tag: &str) -> Vec<f64> {
+fn run_evolver(ev: &elastic::evolver::Evolver, fe: &str, quantities: &[&str], tag: &str) -> Vec<f64> {
     let dir = std::env::temp_dir().join(format!("mesh_fe_{}_{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let fe_path = dir.join("surface.fe");
-    std::fs::write(&fe_path, fe).unwrap();
     let mut cmds = String::from("print facet_count\nprint total_area\nprint body[1].volume\n");
     for q in quantities {
         cmds += &format!("print {q}.value\n");
     }
     cmds += "quit\n";
-    let cmd_path = dir.join("cmds.txt");
-    std::fs::write(&cmd_path, cmds).unwrap();
-    let out = Command::new(exe)
-        .arg("-x")
-        .arg("-f")
-        .arg(&cmd_path)
-        .arg(&fe_path)
-        .stdin(std::process::Stdio::null())
-        .output()
+    let out = ev
+        .run(&elastic::evolver::Job {
+            dir: &dir,
+            datafile: fe,
+            script: &cmds,
+            cpu_budget: Some(std::time::Duration::from_secs(60)),
+        })
         .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    let values: Vec<f64> = text
-        .lines()
-        .filter_map(|l| l.trim().parse::<f64>().ok())
-        .collect();
+    let values = elastic::evolver::parse::bare_numbers(&out.text);
     std::fs::remove_dir_all(&dir).ok();
-    assert_eq!(
-        values.len(),
-        3 + quantities.len(),
-        "Surface Evolver output:\n{text}"
-    );
+    assert_eq!(values.len(), 3 + quantities.len(), "Surface Evolver output:\n{}", out.text);
     values
 }
 
@@ -288,31 +270,23 @@ fn fe_reader_reads_surface_evolvers_own_dump_of_a_refined_surface() {
     )
     .unwrap();
     let dir = std::env::temp_dir().join(format!("mesh_fe_dump_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (fe_path, dump, cmds) = (dir.join("in.fe"), dir.join("dump.fe"), dir.join("cmds.txt"));
-    std::fs::write(&fe_path, fe).unwrap();
-    std::fs::write(
-        &cmds,
-        format!(
-            "r\ndump \"{}\"\nprint facet_count\nprint total_area\nprint body[1].volume\n\
-             print sum(facet where is_solid == 1, area)\nquit\n",
-            dump.display()
-        ),
-    )
-    .unwrap();
-    let out = Command::new(&exe)
-        .arg("-x")
-        .arg("-f")
-        .arg(&cmds)
-        .arg(&fe_path)
-        .stdin(std::process::Stdio::null())
-        .output()
+    let dump = dir.join("dump.fe");
+    let cmds = format!(
+        "r\ndump \"{}\"\nprint facet_count\nprint total_area\nprint body[1].volume\n\
+         print sum(facet where is_solid == 1, area)\nquit\n",
+        dump.display()
+    );
+    let fe = String::from_utf8(fe).unwrap();
+    let out = exe
+        .run(&elastic::evolver::Job {
+            dir: &dir,
+            datafile: &fe,
+            script: &cmds,
+            cpu_budget: Some(std::time::Duration::from_secs(60)),
+        })
         .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    let v: Vec<f64> = text
-        .lines()
-        .filter_map(|l| l.trim().parse::<f64>().ok())
-        .collect();
+    let text = out.text.clone();
+    let v = elastic::evolver::parse::bare_numbers(&text);
     assert_eq!(v.len(), 4, "Surface Evolver output:\n{text}");
     let back = read_fe(std::io::BufReader::new(std::fs::File::open(&dump).unwrap())).unwrap();
     std::fs::remove_dir_all(&dir).ok();

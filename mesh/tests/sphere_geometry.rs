@@ -276,8 +276,7 @@ fn invalid_meshes_are_rejected_with_named_errors() {
     ));
 }
 
-/// Why star_perp cannot converge pointwise on an icosphere (issue 4's third acceptance
-/// item), derived: at a vertex whose star is a regular n-gon of radius ρ, depth δ below
+/// Why star_perp cannot converge pointwise on an icosphere (the third acceptance /// item), derived: at a vertex whose star is a regular n-gon of radius ρ, depth δ below
 /// the apex, the area gradient along the axis is |F| = n tan(π/n) δ and the volume
 /// gradient is |N| = (n/6) ρ² sin(2π/n) (to leading order in ρ/R), so
 /// h = ½ F·N/N·N = 3δ / (2ρ² cos²(π/n)). On a sphere δ = ρ²/(2R), hence

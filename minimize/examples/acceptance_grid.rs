@@ -1,4 +1,4 @@
-//! Issue 6's acceptance grid: α ∈ {1.0, 1.4, 2.1, 3.5} × φs ∈ {0.02, 0.08} ×
+//! The acceptance grid: α ∈ {1.0, 1.4, 2.1, 3.5} × φs ∈ {0.02, 0.08} ×
 //! v̄ ∈ {0.985, 0.995} at t/R = 10⁻⁴ and about 10⁴ facets, one point after another,
 //! one Markdown table row per point (and the peak resident memory of each point).
 //!

@@ -1,4 +1,4 @@
-//! Per-iteration diagnosis of a small composite vesicle (issue 6, step 1).
+//! Per-iteration diagnosis of a small composite vesicle.
 //!
 //! `cargo run --release -p minimize --example diagnose_composite -- [alpha] [phi_s] [facets] [dv] [young]`
 

@@ -1,4 +1,4 @@
-//! Mesh convergence of one composite point (issue 6, "Mesh convergence"): the same
+//! Mesh convergence of one composite point: the same
 //! (α, φs, v̄, t/R) at three resolutions, the observed order p and the Richardson
 //! extrapolation E∞ with its error estimate ([`minimize::richardson`]).
 //!

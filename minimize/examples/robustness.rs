@@ -1,4 +1,4 @@
-//! Issue 6's robustness check: random points from the paper's ranges (α ∈ [1, 3.5],
+//! The robustness check: random points from the paper's ranges (α ∈ [1, 3.5],
 //! φs ∈ [0.02, 0.08], v̄ ∈ [0.98, 0.995], t/R = 10⁻⁴), each relaxed by
 //! [`minimize::relax_composite`]. Every point must converge or fail with a typed
 //! error, and no NaN may reach a reported number; the run exits with status 1

@@ -587,7 +587,7 @@ mod tests {
 
     #[test]
     fn one_element_per_orbit_gives_the_whole_reduced_hessian() {
-        // Mirror-reduced and half-turn-reduced composite vesicles (issue 6 item 6) at a
+        // Mirror-reduced and half-turn-reduced composite vesicles at a
         // symmetric, non-trivial state: the reduced Lagrangian Hessian assembled from one
         // element per orbit (weighted by the orbit's size) equals the one assembled from every
         // element.

@@ -119,7 +119,7 @@ pub struct Protocol {
     /// mode at α = 1), [`StepMode::NormalFluid`] for the full space.
     pub step_mode: StepMode,
     /// Iteration budget of the full-space polish, which runs when a mirror-reduced minimum
-    /// is a saddle of the full problem; default 1000. Measured on issue 6's timing row
+    /// is a saddle of the full problem; default 1000. Measured on the timing row
     /// (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the polish descends along the
     /// soft bending-direction mode of the circular domain for 351 iterations, 1.8·10⁻⁴ below
     /// the symmetric state, to a full-space minimum; the final run's budget of 200 stopped it
@@ -130,7 +130,7 @@ pub struct Protocol {
     /// stiffness stages and the final run use their settings' choice (exact by default). If the
     /// protocol fails with the convexified choice (it then gives up at the second stiffness stage
     /// that does not converge), [`relax_composite`] runs it again with the exact one
-    /// ([`Relaxation::exact_fallback`]). Measured on issue 6's grid (16 points,
+    /// ([`Relaxation::exact_fallback`]). Measured on the acceptance grid (16 points,
     /// t/R = 10⁻⁴, README): the same minima to 2.1·10⁻⁵ (one point reaches a minimum 8.7·10⁻⁵
     /// lower); α = 3.5, φs = 0.02, v̄ = 0.985 in 325 iterations instead of 840, α = 2.1,
     /// φs = 0.02, v̄ = 0.985 in 239 instead of 319; one point (α = 3.5, φs = 0.02, v̄ = 0.995)
@@ -743,7 +743,7 @@ fn relax_mesh(
     let mut best = match relax_on(protocol, mesh.clone(), positions, observer) {
         // The convexified volume stage ends in a slightly different state than the exact one
         // (a nearby minimum of the stage); where the stiffness ramp cannot advance from it
-        // (measured: one point of issue 6's grid, α = 3.5, φs = 0.02, v̄ = 0.995, whose ramp then
+        // (measured: one point of the acceptance grid, α = 3.5, φs = 0.02, v̄ = 0.995, whose ramp then
         // sticks at Y ≈ 4.5·10⁷), the first attempt gives up at its second stiffness stage that
         // does not converge and the protocol runs again with the exact volume stage, which halves
         // its stiffness increments on failure as before.

@@ -1,5 +1,5 @@
-//! Richardson extrapolation of energies computed at two or three mesh sizes (issue 6,
-//! "Mesh convergence": each reported energy carries its discretisation error).
+//! Richardson extrapolation of energies computed at two or three mesh sizes, so that each reported
+//! energy carries its discretisation error.
 //!
 //! With E(h) = E∞ + C hᵖ, three levels h₁ > h₂ > h₃ give the observed order p from
 //! (E₁ − E₂)/(E₂ − E₃) = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ) (bisection on p ∈ [0.25, 6]) and

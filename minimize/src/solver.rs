@@ -911,7 +911,7 @@ impl Minimizer {
             // Converged: the paper's step criterion, and a small projected gradient, or one whose
             // first-order decrease along the step is below the energy's rounding noise (the
             // gradient of a stiff solid can stay above an absolute tolerance at a point where no
-            // step can lower the energy measurably; issue 6's stiff cases at t/R = 1e-3).
+            // step can lower the energy measurably; the stiff cases at t/R = 1e-3).
             let at_rounding_floor =
                 newton_step.is_finite() && dot(&pg, &d).abs() <= Self::energy_noise(problem, x);
             if newton_step <= self.settings.step_tolerance

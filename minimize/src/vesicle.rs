@@ -652,7 +652,7 @@ impl SmoothFunction for FoldGuard {
     }
 }
 
-/// Reported quantities of a vesicle state (issue 6, JSON `"vesicle"`).
+/// Reported quantities of a vesicle state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VesicleReport {
     /// Total energy / (8πB).

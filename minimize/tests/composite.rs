@@ -1,4 +1,4 @@
-//! The composite-vesicle protocol (issue 6, acceptance item 2, at reduced size):
+//! The composite-vesicle protocol:
 //! a flat solid domain (eq M1 outline) in a fluid vesicle, relaxed by
 //! [`minimize::relax_composite`] and stiffened from t/R = 10⁻³ to 10⁻⁴.
 
@@ -97,7 +97,7 @@ fn bad_protocol_inputs_are_typed_errors() {
 
 #[test]
 fn mirror_reduced_relaxation_matches_the_full_space_one() {
-    // Issue 6 item 6: the symmetry-reduced problem (a quarter of the unknowns) gives
+    // The symmetry-reduced problem (a quarter of the unknowns) gives
     // the same minimum as the full mesh when the minimum is symmetric, and the full
     // space's saddle check confirms it is a minimum there.
     let spec = mesh::CompositeSpec::new(1.4, 0.08, 600);
@@ -123,7 +123,7 @@ fn mirror_reduced_relaxation_matches_the_full_space_one() {
 
 #[test]
 fn a_symmetric_saddle_is_polished_to_a_full_space_minimum() {
-    // Issue 6's timing row (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the
+    // The timing row (α = 1, φs = 0.08, v̄ = 0.985, 2568 facets, t/R = 10⁻⁴): the
     // mirror-reduced minimum is a saddle of the full problem (measured lowest eigenvalue
     // −1.2e-3). The polish descends along the circular domain's soft bending-direction mode
     // for about 350 iterations (measured 347 in the half-turn subspace, 349 in the full space,
@@ -155,8 +155,7 @@ fn a_symmetric_saddle_is_polished_to_a_full_space_minimum() {
 
 #[test]
 fn branch_tension_equals_the_fluid_area_multiplier() {
-    // The Legendre transform on the state's own branch (issue 7: the tension is the
-    // derivative of the energy): re-converged energies at A_fluid (1 ± h), (1 ± 2h) with
+    // The Legendre transform on the state's own branch: re-converged energies at A_fluid (1 ± h), (1 ± 2h) with
     // V and A_solid held give −∂E/∂A_fluid, which the envelope theorem makes equal to
     // the fluid-area multiplier on the same mesh.
     let spec = mesh::CompositeSpec::new(1.4, 0.04, 600);

@@ -1,4 +1,4 @@
-//! The minimiser on `elastic` vesicle problems (issue 6, acceptance item 1, first part).
+//! The minimiser on `elastic` vesicle problems.
 
 use minimize::{ElasticFunction, Minimizer, Settings, SmoothFunction, StepMode, VesicleProblem};
 use std::sync::Arc;

@@ -1,4 +1,4 @@
-//! Peer comparison (issue 3, item 5): the crate's solvers of eq 5 against diffsol 0.19 (BDF,
+//! Peer comparison: the crate's solvers of eq 5 against diffsol 0.19 (BDF,
 //! TR-BDF2, ESDIRK34 and the explicit Tsitouras 4(5)) on the same problem.
 //!
 //! Cases: 70 wt% DPPC, 0.3 °C/min from 40 to 22 °C, D = 30 µm (the sharpest liquidus entry) and

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Python peer of the tension crate's solvers of eq 5 (issue 3, item 5): scipy's solve_ivp.
+"""Python peer of the tension crate's solvers of eq 5: scipy's solve_ivp.
 
 Integrates du/dt = -k'' u - (1 + u) kappa'(T) dT/dt,
 kappa' = kappa_F (1 - phi_s) + kappa_S phi_s - dA dphi_s/dT,

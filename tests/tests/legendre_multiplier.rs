@@ -1,4 +1,4 @@
-//! Issue 7: the tension as the Legendre transform of the energy curve (`morphology::legendre`, the paper: "tension is
+//! The tension as the Legendre transform of the energy curve (`morphology::legendre`, the paper: "tension is
 //! the reduced-volume derivative of the energies of Figure 3") equals the area-constraint multiplier that `minimize`
 //! returns, to the truncation error of the v̄ derivative.
 //!

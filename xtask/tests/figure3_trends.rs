@@ -1,5 +1,5 @@
-//! Figure 3's trends on a coarse grid, through the user's path (`cargo xtask scene scenes/figure3-trends.toml`):
-//! issue 7, first acceptance item. The paper (Figure 3 and its discussion): "increasing protruding contours of
+//! Figure 3's trends on a coarse grid, through the user's path (`cargo xtask scene scenes/figure3-trends.toml`).
+//! The paper (Figure 3 and its discussion): "increasing protruding contours of
 //! solid domains shapes reduces bending costs relative to those of more compact shapes" (E falls with α at every
 //! v̄), "bending energy costs are smaller in vesicles whose solid domains comprise a smaller fraction" (E rises with
 //! φs), and "for smaller solid domains ... the points at which elastic energy is minimal and where it diverges shift

@@ -174,7 +174,7 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         assert!(section.contains(statement), "{statement}: {section}");
     }
     assert!(report.contains("## Figure 3: trends checked"));
-    // Issue 7: the sweep's time, summed from the file's per-point solver times (both resolutions), with a row per α.
+    // The sweep's time, summed from the file's per-point solver times (both resolutions), with a row per α.
     let sweep = std::fs::read_to_string(&fixture).unwrap();
     let mut lines = sweep.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -197,7 +197,7 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
     for alpha in ["| 1 | 6 |", "| 1.4 | 6 |", "| 2.1 | 6 |"] {
         assert!(timing.contains(alpha), "{alpha}: {timing}");
     }
-    // Issue 7: the Legendre check, with at least one point relaxed again (the sweep is deterministic: the same
+    // The Legendre check, with at least one point relaxed again (the sweep is deterministic: the same
     // energy to 10⁻⁹ relative) and its tension along its own branch equal to its multiplier.
     let legendre = report
         .split("## Tension as the Legendre transform of the energy")

@@ -325,7 +325,7 @@ fn fluid_vesicle_scene_converges_and_writes_the_mesh() {
 }
 
 /// `[mesh] refinements`: the base mesh and a uniformly refined one (s = 1.5, about 2.25 times the facets), and the
-/// Richardson estimate of issue 6's "Mesh convergence" (order 2 with two levels) in the JSON.
+/// Richardson estimate of the mesh-convergence check (order 2 with two levels) in the JSON.
 #[test]
 fn refinements_give_a_richardson_error_bar() {
     let v = scene_json("composite-vesicle-convergence.toml");

@@ -1,4 +1,4 @@
-//! The `[sweep]`/`[selection]` scene stage through the binary (issue 7, item 6; issue 8, item 5): the example
+//! The `[sweep]`/`[selection]` scene stage through the binary: the example
 //! scene runs and resumes, bad keys fail with exit code 2 and a message naming them, and a sweep killed with SIGKILL
 //! in the middle and restarted ends with every point in the results file exactly once.
 

@@ -1,4 +1,4 @@
-//! The Legendre check of the tension (issue 7): the tension read off the Figure 3 energy curves,
+//! The Legendre check of the tension: the tension read off the Figure 3 energy curves,
 //! τR²/B = 3 v̄ ∂e/∂v̄ + 2 φs ∂e/∂φs (`morphology::legendre`), against the fluid-area multiplier ν of each
 //! minimisation (τ = −∂E*/∂A_f = ν from L = E + Σ ν (c − c₀)).
 //!

@@ -560,8 +560,7 @@ fn fig3_y_range(values: &[(f64, f64)]) -> Option<(f64, f64)> {
     Some((lowest - 0.08 * span, top + 0.04 * span))
 }
 
-/// Surface Evolver 2.70's time per point on this problem (issue 6, measured on this kind of machine at Y = 10⁸ and
-/// about 2.5·10³ facets, 16 grid points): 30-45 s, without reaching the 10⁻⁹ step in 120 Newton iterations; its
+/// Surface Evolver 2.70's time per point on this problem: 30-45 s, without reaching the 10⁻⁹ step in 120 Newton iterations; its
 /// 10⁴-facet runs blew up during the volume ramp.
 const EVOLVER_SECONDS_PER_POINT: (f64, f64) = (30.0, 45.0);
 
@@ -608,7 +607,7 @@ fn solver_time_table(rows: &[Row]) -> String {
         "\nSummed solver time: {total:.0} s ({:.2} h) for {} points, i.e. about {:.0} s ({:.2} h) of wall time for an \
          uninterrupted sweep on {cores} cores (points run in parallel, one per core). Per point, the fine mesh alone \
          takes {fine_mean:.1} s on average (to a 10⁻⁹ step, saddle-checked); Surface Evolver 2.70 took {}-{} s per \
-         point at about 2.5·10³ facets without reaching the 10⁻⁹ step (issue 6), and blew up at 10⁴ facets.",
+         point at about 2.5·10³ facets without reaching the 10⁻⁹ step, and blew up at 10⁴ facets.",
         total / 3600.0,
         rows.len(),
         total / cores as f64,

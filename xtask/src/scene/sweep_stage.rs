@@ -1,4 +1,4 @@
-//! The `[sweep]` and `[selection]` sections (issue 7, item 6): a resumable sweep of composite-vesicle
+//! The `[sweep]` and `[selection]` sections: a resumable sweep of composite-vesicle
 //! minimisations over (α, φs, v̄) and the line-energy shape selection on its energies (Figure 4).
 //!
 //! ```toml

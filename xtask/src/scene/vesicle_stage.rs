@@ -1,5 +1,5 @@
 //! The `[domain]`, `[mesh]` and `[elasticity]` sections (with `[vesicle] reduced_volume`): one constrained
-//! minimisation of a composite vesicle (issue 6), or of a fluid vesicle when `solid_area_fraction = 0`.
+//! minimisation of a composite vesicle, or of a fluid vesicle when `solid_area_fraction = 0`.
 
 use std::{path::Path, time::Instant};
 
