@@ -107,6 +107,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.seconds
         ),
         Progress::Iteration(..) => {}
+        Progress::Setup(what) => println!("setup: {what}"),
     }
     };
     // FROM=s0: relax level s0 of the same ladder first (1: the unrefined mesh) and start this

@@ -20,7 +20,8 @@
 //! 1. Iterates are feasible: after every trial step the constraints are restored to
 //!    [`Settings::constraint_tolerance`] (relative) by Gauss–Newton projection
 //!    x ← x − Cᵀ(CCᵀ)⁺ r with fresh gradients (quadratic convergence;
-//!    [`RestorationMetric`]).
+//!    [`RestorationMetric`]). A start too far from the targets for projection is brought
+//!    onto them by continuation in the targets ([`Settings::target_continuation`]).
 //! 2. Least-squares multipliers ν = −(CM⁻¹Cᵀ)⁺CM⁻¹∇E; Hessian of the Lagrangian
 //!    H = ∇²E + Σ ν\_k ∇²c\_k on the fixed sparse pattern.
 //! 3. Inertia control by trial Cholesky: the smallest δ ∈ {0, δ\_last/4, ×10, …}
@@ -45,6 +46,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod assembly;
+mod continuation;
 mod dense;
 mod eigen;
 pub mod embedding;

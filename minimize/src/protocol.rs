@@ -70,6 +70,10 @@ pub enum Progress<'a> {
     Iteration(Stage, &'a IterationRecord),
     /// A stage ended.
     Stage(&'a StageRecord),
+    /// A setup step before the first iteration is starting (on a fine mesh each takes
+    /// seconds to minutes: meshing, the start shape, the Hessian pattern and symbolic
+    /// factorisation); what it does.
+    Setup(&'static str),
 }
 
 /// Where the minimisation starts.
@@ -151,7 +155,11 @@ impl Protocol {
             thickness_over_radius,
             poisson_ratio,
             reduced_volume,
-            settings: Settings::default(),
+            // The volume ramp is the protocol's own continuation in the targets.
+            settings: Settings {
+                target_continuation: false,
+                ..Settings::default()
+            },
             initial_young_modulus: 1e4,
             young_factor: 10f64.sqrt(),
             volume_step: 0.02,
@@ -164,6 +172,7 @@ impl Protocol {
                 constraint_tolerance: 1e-12,
                 saddle_check: false,
                 max_iterations: 40,
+                target_continuation: false,
                 ..Settings::default()
             },
             rounds: 5,
@@ -586,6 +595,7 @@ pub fn relax_composite(
 ) -> Result<Relaxation, MinimizeError> {
     protocol.validate()?;
     let start = Instant::now();
+    observer(Progress::Setup("meshing"));
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
@@ -647,9 +657,11 @@ pub fn relax_composite_from(
         });
     }
     let start = Instant::now();
+    observer(Progress::Setup("meshing"));
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
         reason: e.to_string(),
     })?;
+    observer(Progress::Setup("carrying the coarse state onto the mesh"));
     // The mirror-symmetric state where the fine run is mirror-reduced: a polished coarse state
     // breaks the symmetry, and its average over the mirror images is no relaxed shape (measured:
     // α = 1.4, φs = 0.08, v̄ = 0.99, 3648 → 7464 facets, t/R = 1e-3: first iterate at E/8πB 1.34
@@ -927,6 +939,7 @@ fn relax_on(
         poisson_ratio: protocol.poisson_ratio,
         ..elastic::Parameters::default()
     };
+    observer(Progress::Setup("start shape"));
     let positions = match (positions, protocol.start) {
         (Some(p), _) => p.to_vec(),
         (None, Start::FlatTop) => mesh.surface.positions().to_vec(),
@@ -941,6 +954,7 @@ fn relax_on(
             reason: e.to_string(),
         })?;
     let v0 = surface.reduced_volume();
+    observer(Progress::Setup("energy terms and constraints"));
     let mut problem = VesicleProblem::with_step_mode(
         &surface,
         &mesh.reference_positions,
@@ -951,6 +965,9 @@ fn relax_on(
     // The areas of the generated mesh define the problem (φs exact, A = 4π).
     let fluid_area = mesh.surface.region_area(mesh::Region::Fluid);
     problem.set_fluid_area(fluid_area, v0.min(1.0))?;
+    observer(Progress::Setup(
+        "Hessian pattern and symbolic factorisation",
+    ));
     let mut solver = Minimizer::new(&problem.problem, protocol.stage_settings.clone())?;
     let x = problem.initial_coordinates();
     let mut c = Continuation {

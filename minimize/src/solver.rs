@@ -61,6 +61,10 @@ pub struct Settings {
     pub frame_updates: FrameUpdates,
     /// Which Hessian of the energy the Newton steps factor.
     pub hessian: HessianChoice,
+    /// When the start is too far from the constraint targets for the first restoration,
+    /// approach them by continuation (minimise at targets moved stepwise from the start's
+    /// constraint values; `Minimizer::approach_targets`) instead of failing.
+    pub target_continuation: bool,
 }
 
 /// Which Hessian of the energy the Newton iterations use.
@@ -136,6 +140,7 @@ impl Default for Settings {
             restoration_metric: RestorationMetric::Euclidean,
             frame_updates: FrameUpdates::PerRun,
             hessian: HessianChoice::Exact,
+            target_continuation: true,
         }
     }
 }
@@ -328,6 +333,9 @@ pub struct Minimizer {
     pub(crate) factor_x: Vec<f64>,
     /// Whether the current factor is of the convexified Hessian.
     pub(crate) factor_convexified: bool,
+    /// Offsets added to the constraint targets while they are approached by continuation
+    /// (zero otherwise).
+    pub(crate) target_offsets: Vec<f64>,
 }
 
 impl std::fmt::Debug for Minimizer {
@@ -385,6 +393,7 @@ impl Minimizer {
             last_shift: 0.0,
             factor_x: Vec::new(),
             factor_convexified: false,
+            target_offsets: vec![0.0; m],
         })
     }
 
@@ -472,6 +481,15 @@ impl Minimizer {
         })
     }
 
+    /// c(x) − target − offset into `self.residuals` (the offsets of a continuation).
+    fn shifted_residuals(&mut self, problem: &Problem, x: &[f64]) {
+        self.assembly
+            .constraint_residuals(problem, x, &mut self.residuals);
+        for (r, o) in self.residuals.iter_mut().zip(&self.target_offsets) {
+            *r -= o;
+        }
+    }
+
     pub(crate) fn restore(&mut self, problem: &Problem, x: &mut [f64]) -> Result<usize, Failure> {
         let m = problem.constraints().len();
         if m == 0 {
@@ -480,8 +498,7 @@ impl Minimizer {
         let tol = self.settings.constraint_tolerance;
         let mut best = f64::INFINITY;
         for it in 0..=self.settings.max_restorations {
-            self.assembly
-                .constraint_residuals(problem, x, &mut self.residuals);
+            self.shifted_residuals(problem, x);
             let rel = problem
                 .constraints()
                 .iter()
@@ -609,7 +626,7 @@ impl Minimizer {
         Err((shift, last_err))
     }
 
-    fn state(
+    pub(crate) fn state(
         &self,
         x: &[f64],
         energy: f64,
@@ -629,7 +646,7 @@ impl Minimizer {
         }
     }
 
-    fn fail(&self, f: Failure, iteration: usize, last: State) -> MinimizeError {
+    pub(crate) fn fail(&self, f: Failure, iteration: usize, last: State) -> MinimizeError {
         let last = Box::new(last);
         match f {
             Failure::Restoration(residual, iterations) => MinimizeError::RestorationFailed {
@@ -680,14 +697,31 @@ impl Minimizer {
             constraint_residual: problem.constraint_residual(&x),
         };
         self.assembly.update_frames(problem, &x);
-        if let Err(f) = self.restore(problem, &mut x) {
-            return Err(self.fail(f, 0, initial));
+        // A projection that does not converge, or converges to a folded configuration.
+        let projected = match self.restore(problem, &mut x) {
+            Ok(_) => problem.check(&x).map_err(Failure::Tangled),
+            Err(f) => Err(f),
+        };
+        if let Err(f) = projected {
+            if !self.settings.target_continuation {
+                return Err(self.fail(f, 0, initial));
+            }
+            x.copy_from_slice(x0);
+            return self.minimize_by_continuation(problem, x, start, observer);
         }
-        if let Err(reason) = problem.check(&x) {
-            return Err(self.fail(Failure::Tangled(reason), 0, initial));
-        }
-        let mut history = Vec::new();
-        let mut iteration = 0;
+        self.converge(problem, x, 0, Vec::new(), start, observer)
+    }
+
+    /// Newton runs from a feasible `x` with the saddle check and escapes.
+    pub(crate) fn converge(
+        &mut self,
+        problem: &Problem,
+        mut x: Vec<f64>,
+        mut iteration: usize,
+        mut history: Vec<IterationRecord>,
+        start: Instant,
+        observer: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<Outcome, MinimizeError> {
         let mut escapes = 0;
         loop {
             let state = self.run_newton(
@@ -781,7 +815,7 @@ impl Minimizer {
     }
 
     /// Newton iterations from a feasible `x` until the step criterion holds.
-    fn run_newton(
+    pub(crate) fn run_newton(
         &mut self,
         problem: &Problem,
         x: &mut Vec<f64>,
@@ -825,8 +859,7 @@ impl Minimizer {
             self.assembly.energy_gradient(problem, x, &mut g);
             self.assembly
                 .constraint_gradients(problem, x, &mut self.cons);
-            self.assembly
-                .constraint_residuals(problem, x, &mut self.residuals);
+            self.shifted_residuals(problem, x);
             if g.iter()
                 .chain(self.cons.iter().flatten())
                 .any(|v| !v.is_finite())
