@@ -225,13 +225,18 @@ impl VesicleInputs<'_> {
                          label: &str| {
                 let t0 = Instant::now();
                 let protocol = Protocol::new(spec, t, nu, v);
+                let mut throttle = IterationThrottle::default();
                 let mut observer = |p: Progress| {
-                    if let Progress::Stage(s) = p {
-                        eprintln!(
-                            "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
-                            s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
-                        );
+                    match p {
+                    Progress::Stage(s) => eprintln!(
+                        "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
+                        s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
+                    ),
+                    Progress::Setup(what) => {
+                        eprintln!("[vesicle{label}] {what} ({:.1} s)", t0.elapsed().as_secs_f64())
                     }
+                    Progress::Iteration(stage, r) => throttle.report(&format!("{label} {stage:?}"), r),
+                }
                 };
                 let r = match coarse {
                     Some(c) => minimize::relax_composite_from(&protocol, c, &mut observer),
@@ -340,12 +345,18 @@ fn relax_fluid(
     let mesh_err = |e: mesh::MeshError| minimize::MinimizeError::Mesh {
         reason: e.to_string(),
     };
+    let t0 = Instant::now();
+    eprintln!("[vesicle] meshing");
     let mut surface = mesh::geodesic_sphere(frequency).map_err(mesh_err)?;
     for p in surface.positions_mut() {
         p.z *= 1.25;
         p.x *= 0.95;
     }
     let reference = surface.positions().to_vec();
+    eprintln!(
+        "[vesicle] energy terms and constraints ({:.1} s)",
+        t0.elapsed().as_secs_f64()
+    );
     let problem = VesicleProblem::with_step_mode(
         &surface,
         &reference,
@@ -354,13 +365,39 @@ fn relax_fluid(
         StepMode::NormalFluid,
     )?;
     let x0 = problem.initial_coordinates();
+    eprintln!(
+        "[vesicle] Hessian pattern and symbolic factorisation ({:.1} s)",
+        t0.elapsed().as_secs_f64()
+    );
     let mut solver = Minimizer::new(&problem.problem, Settings::default())?;
-    let outcome = solver.minimize_with(&problem.problem, &x0, &mut |_| {})?;
+    let mut throttle = IterationThrottle::default();
+    let outcome = solver.minimize_with(&problem.problem, &x0, &mut |r| throttle.report("", r))?;
     let mut relaxed = surface.clone();
     relaxed
         .set_positions(&unflatten(&outcome.state.x))
         .map_err(mesh_err)?;
     Ok((relaxed, problem, outcome))
+}
+
+/// Prints the first iteration of a run and then one every 10 s at most (progress on fine meshes).
+#[derive(Default)]
+struct IterationThrottle(Option<Instant>);
+
+impl IterationThrottle {
+    fn report(&mut self, label: &str, r: &minimize::IterationRecord) {
+        if self.0.is_some_and(|t| t.elapsed().as_secs_f64() < 10.0) {
+            return;
+        }
+        self.0 = Some(Instant::now());
+        eprintln!(
+            "[vesicle{label}] iteration {}: E/8πB = {:.8}, Newton step {:.2e}, residual {:.1e}, {:.1} s",
+            r.iteration,
+            r.energy / (8.0 * std::f64::consts::PI),
+            r.newton_step,
+            r.constraint_residual,
+            r.seconds
+        );
+    }
 }
 
 /// Writes the relaxed mesh with its mean and Gaussian curvature and phase labels.
