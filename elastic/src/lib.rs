@@ -1,5 +1,4 @@
 #![doc = include_str!("../README.md")]
-
 // Index loops over small fixed-size blocks read more clearly than iterator chains here.
 #![allow(clippy::needless_range_loop)]
 

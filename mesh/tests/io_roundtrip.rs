@@ -168,7 +168,12 @@ fn evolver() -> Option<elastic::evolver::Evolver> {
 }
 
 /// Loads `fe` in Surface Evolver and prints facet count, area, volume and the given quantities.
-fn run_evolver(ev: &elastic::evolver::Evolver, fe: &str, quantities: &[&str], tag: &str) -> Vec<f64> {
+fn run_evolver(
+    ev: &elastic::evolver::Evolver,
+    fe: &str,
+    quantities: &[&str],
+    tag: &str,
+) -> Vec<f64> {
     let dir = std::env::temp_dir().join(format!("mesh_fe_{}_{tag}", std::process::id()));
     let mut cmds = String::from("print facet_count\nprint total_area\nprint body[1].volume\n");
     for q in quantities {
@@ -185,7 +190,12 @@ fn run_evolver(ev: &elastic::evolver::Evolver, fe: &str, quantities: &[&str], ta
         .unwrap();
     let values = elastic::evolver::parse::bare_numbers(&out.text);
     std::fs::remove_dir_all(&dir).ok();
-    assert_eq!(values.len(), 3 + quantities.len(), "Surface Evolver output:\n{}", out.text);
+    assert_eq!(
+        values.len(),
+        3 + quantities.len(),
+        "Surface Evolver output:\n{}",
+        out.text
+    );
     values
 }
 

@@ -1,9 +1,9 @@
 #![doc = include_str!("../README.md")]
-
 // `!(a > b)` is deliberate throughout: it is true for NaN, so a NaN fails every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod assembly;
+mod continuation;
 mod dense;
 mod eigen;
 pub mod embedding;

@@ -57,13 +57,19 @@ struct StructAccess<'a> {
 
 impl<'de, 'a> MapAccess<'de> for StructAccess<'a> {
     type Error = TraceError;
-    fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, TraceError> {
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, TraceError> {
         match self.names.get(self.next) {
             Some(name) => seed.deserialize((*name).into_deserializer()).map(Some),
             None => Ok(None),
         }
     }
-    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, TraceError> {
+    fn next_value_seed<V: DeserializeSeed<'de>>(
+        &mut self,
+        seed: V,
+    ) -> Result<V::Value, TraceError> {
         let name = self.names[self.next];
         self.next += 1;
         seed.deserialize(self.tracer.child(name))
@@ -77,7 +83,10 @@ struct Elements<'a> {
 
 impl<'de, 'a> SeqAccess<'de> for Elements<'a> {
     type Error = TraceError;
-    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<Option<T::Value>, TraceError> {
+    fn next_element_seed<T: DeserializeSeed<'de>>(
+        &mut self,
+        seed: T,
+    ) -> Result<Option<T::Value>, TraceError> {
         if self.left == 0 {
             return Ok(None);
         }
@@ -132,7 +141,11 @@ impl<'de, 'a> de::Deserializer<'de> for Tracer<'a> {
             left: 1,
         })
     }
-    fn deserialize_tuple<V: Visitor<'de>>(self, len: usize, visitor: V) -> Result<V::Value, TraceError> {
+    fn deserialize_tuple<V: Visitor<'de>>(
+        self,
+        len: usize,
+        visitor: V,
+    ) -> Result<V::Value, TraceError> {
         visitor.visit_seq(Elements {
             tracer: self,
             left: len,
@@ -144,7 +157,9 @@ impl<'de, 'a> de::Deserializer<'de> for Tracer<'a> {
         names: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, TraceError> {
-        self.fields.borrow_mut().insert(self.path.clone(), names.to_vec());
+        self.fields
+            .borrow_mut()
+            .insert(self.path.clone(), names.to_vec());
         visitor.visit_map(StructAccess {
             tracer: self,
             names,
@@ -275,6 +290,8 @@ fn every_toml_example_in_the_schema_reference_parses() {
     assert!(!blocks.is_empty(), "docs/scenes.md has TOML examples");
     for block in blocks {
         xtask::scene::parse(&block, "docs/scenes.md", std::path::PathBuf::from("."))
-            .unwrap_or_else(|e| panic!("a TOML example of docs/scenes.md does not parse: {e}\n{block}"));
+            .unwrap_or_else(|e| {
+                panic!("a TOML example of docs/scenes.md does not parse: {e}\n{block}")
+            });
     }
 }
