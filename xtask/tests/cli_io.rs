@@ -249,7 +249,7 @@ fn inconsistent_keys_are_errors_naming_them() {
     );
     assert!(!dir.join("s.csv").exists());
     let tension = "[membrane]\ndppc_wt_percent = 50.0\n[vesicle]\ndiameter_um = 30.0\n[cooling]\n";
-    let cases: [(&str, &[&str]); 6] = [
+    let cases: [(&str, &[&str]); 7] = [
         (
             "table = [[0.0, 40.0], [600.0, 35.0, 1.0]]\n",
             &["cooling.table[1]", "3 fields"],
@@ -276,6 +276,13 @@ fn inconsistent_keys_are_errors_naming_them() {
         (
             "table = [[0.0, 40.0], [600.0, 350.0]]\n",
             &["cooling.table[1].temperature_c", "350", "[-20, 100]"],
+        ),
+        (
+            "table = [[0.0, 30.0], [600.0, 40.0]]\n",
+            &[
+                "`cooling.table[1].temperature_c` = 40",
+                "at most the previous row's 30",
+            ],
         ),
     ];
     for (i, (body, needles)) in cases.iter().enumerate() {

@@ -417,6 +417,18 @@ fn table_program(
         }
         pts.push((t, temp));
     }
-    CoolingProgram::table(&pts)
-        .map_err(|e| ctx.invalid("cooling.table", "the table", e.to_string()))
+    CoolingProgram::table(&pts).map_err(|e| match e {
+        tension::TensionError::TableRow {
+            table,
+            row,
+            column,
+            value,
+            valid,
+        } => ctx.invalid(
+            &format!("{table}[{row}].{column}"),
+            value,
+            format!("must be {valid}"),
+        ),
+        other => ctx.invalid("cooling.table", "the table", other.to_string()),
+    })
 }
