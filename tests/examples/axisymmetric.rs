@@ -11,7 +11,6 @@
 //! out of its best-fit plane and of its radius about its centroid, both over the mean rim radius.
 
 use minimize::{relax_composite, relax_composite_from, Protocol, Relaxation};
-use nalgebra::{Matrix3, Vector3};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -112,37 +111,9 @@ fn three_dimensional(a: &[f64]) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// The rim's departure from a circle: (max − min of the height out of the best-fit plane,
-/// max − min of the in-plane radius about the centroid), both over the mean radius.
+/// The rim's departure from a circle ([`tests::axisymmetric::compare::rim_departure`]).
 fn rim_spread(r: &Relaxation) -> (f64, f64) {
-    let x = &r.outcome.state.x;
-    let rim: Vec<Vector3<f64>> = r
-        .mesh
-        .surface
-        .vertex_classes()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| **c == mesh::VertexClass::Boundary)
-        .map(|(v, _)| Vector3::new(x[3 * v], x[3 * v + 1], x[3 * v + 2]))
-        .collect();
-    let c = rim.iter().sum::<Vector3<f64>>() / rim.len() as f64;
-    let cov = rim
-        .iter()
-        .fold(Matrix3::zeros(), |m, p| m + (p - c) * (p - c).transpose());
-    let eig = cov.symmetric_eigen();
-    let k = eig.eigenvalues.imin();
-    let n = eig.eigenvectors.column(k).into_owned();
-    let heights: Vec<f64> = rim.iter().map(|p| n.dot(&(p - c))).collect();
-    let radii: Vec<f64> = rim
-        .iter()
-        .map(|p| {
-            let d = p - c;
-            (d - n * n.dot(&d)).norm()
-        })
-        .collect();
-    let mean = radii.iter().sum::<f64>() / radii.len() as f64;
-    let spread = |v: &[f64]| {
-        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
-    };
-    (spread(&heights) / mean, spread(&radii) / mean)
+    use tests::axisymmetric::compare::{relaxed_rim, rim_departure};
+    let d = rim_departure(&relaxed_rim(r));
+    (d.out_of_plane, d.radial)
 }

@@ -25,6 +25,7 @@
 //! assert!(((s.energy_over_8pi_b - 1.0) / 0.001 - 2.0).abs() < 0.2);
 //! ```
 
+pub mod compare;
 pub mod elements;
 pub mod error;
 pub mod grid;
