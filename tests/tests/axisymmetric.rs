@@ -152,28 +152,40 @@ fn the_volume_multiplier_is_the_derivative_of_the_energy() {
 }
 
 #[test]
-fn the_composite_energy_converges_at_second_order() {
-    // t/R = 1e-2, φs = 0.08, v̄ = 0.995 (axisymmetric in 3D too): levels 150, 300, 600.
-    let l = ladder_from(&Point::new(1e-2, 0.08, 0.995), 150, 3, Some(Start::Oblate)).unwrap();
+fn the_composite_energy_converges_at_second_order_to_a_millionth() {
+    // t/R = 1e-2, φs = 0.08, v̄ = 0.995 (axisymmetric in 3D too): 200, 400, 800, 1600 segments,
+    // each level from the one before.
+    let l = ladder_from(&Point::new(1e-2, 0.08, 0.995), 200, 4, Some(Start::Oblate)).unwrap();
     let order = l.observed_order.expect("monotone ladder");
-    assert!((order - 2.0).abs() < 0.15, "order {order}");
+    assert!((order - 2.0).abs() < 0.05, "order {order}");
     for level in &l.levels {
         assert!(
             level.solution.step < 1e-12,
             "step {:e}",
             level.solution.step
         );
+        assert!((level.solution.reduced_volume() - 0.995).abs() < 1e-10);
     }
-    assert!(l.error_estimate < 2e-5, "error {:e}", l.error_estimate);
-    // the extrapolation's own consistency: the finest level lies within the estimate
-    let fine = l.levels[2].solution.energy_over_8pi_b;
+    // the four levels' differences fall by 4 at every halving
+    let e: Vec<f64> = l
+        .levels
+        .iter()
+        .map(|l| l.solution.energy_over_8pi_b)
+        .collect();
+    for w in e.windows(3) {
+        let ratio = (w[1] - w[0]) / (w[2] - w[1]);
+        assert!((ratio - 4.0).abs() < 0.2, "ratio {ratio} of {e:?}");
+    }
+    assert!(l.error_estimate < 1e-6, "error {:e}", l.error_estimate);
+    let fine = l.levels[3].solution.energy_over_8pi_b;
     assert!((fine - l.extrapolated).abs() <= l.error_estimate * (1.0 + 1e-9));
 }
 
 #[test]
 fn a_stiffer_disk_sags_less() {
     // The rigid limit: an axisymmetric isometry of a flat disk is flat, so the solid's
-    // sag (pole above the rim plane) falls as Y grows.
+    // sag (pole above the rim plane) falls as Y grows; measured about Y^(-1/4) (not 1/Y: the
+    // rim's bending layer of width √(tR) carries most of it), so by more than 2 a factor 100.
     let sag = |t: f64| {
         let p = Point::new(t, 0.08, 0.99);
         solve_on(&p, p.grid(80, 0).unwrap(), Start::Oblate)
