@@ -19,7 +19,7 @@
 //!
 //! ```
 //! use tests::axisymmetric::{solve, Point};
-//! // a fluid vesicle just below full inflation: e = 1 + 2(1 − v̄) to leading order
+//! // a fluid vesicle just below full inflation: e = 1 + 2(1 − v̄) to first order in 1 − v̄
 //! let s = solve(&Point::new(1e-2, 0.0, 0.999), 200).unwrap();
 //! assert!(s.step < 1e-12);
 //! assert!(((s.energy_over_8pi_b - 1.0) / 0.001 - 2.0).abs() < 0.2);
