@@ -14,8 +14,8 @@
 //! The meridian is a polygon of `N` segments (conical frusta), graded towards the rim
 //! ([`grid`]); its elements ([`elements`]) are differentiated exactly by second-order dual
 //! numbers, and the constrained minimum is found by Newton's method on the KKT system
-//! ([`newton`]), continued from a spheroidal start ([`solve`]) to a step below 10⁻¹². The
-//! discretisation error is second order in `1/N`; [`ladder`] extrapolates it away.
+//! ([`newton`]), continued from a Legendre-mode start ([`solve`](mod@solve)) to a step below 10⁻¹². The
+//! discretisation error is second order in `1/N`; [`ladder`](fn@ladder) extrapolates it away.
 //!
 //! ```
 //! use tests::axisymmetric::{solve, Point};
