@@ -224,9 +224,15 @@ impl Meridian {
         let mut row = w.len() - 1;
         let t = self.targets;
         let mut shifts = Vec::new();
+        // The area constraints: the solid's segments (when there is a solid), then the fluid's.
+        let mut areas = Vec::with_capacity(2);
         if self.has_solid() {
-            shifts.push((row, t.solid_area));
-            for j in 0..rim {
+            areas.push((0..rim, t.solid_area));
+        }
+        areas.push((rim..n, t.fluid_area));
+        for (segments, target) in areas {
+            shifts.push((row, target));
+            for j in segments {
                 let nodes = [j, j + 1];
                 let (v, g, h) = hessian(|p| elements::area(&p), &Self::local::<4>(x, &nodes));
                 add(
@@ -240,20 +246,6 @@ impl Meridian {
             }
             row += 1;
         }
-        shifts.push((row, t.fluid_area));
-        for j in rim..n {
-            let nodes = [j, j + 1];
-            let (v, g, h) = hessian(|p| elements::area(&p), &Self::local::<4>(x, &nodes));
-            add(
-                lambda[row],
-                Some(row),
-                &nodes,
-                v,
-                &g,
-                &h.each_ref().map(|r| &r[..]),
-            );
-        }
-        row += 1;
         shifts.push((row, t.volume));
         for j in 0..n {
             let nodes = [j, j + 1];
