@@ -6,7 +6,7 @@ use crate::surface::Surface;
 use std::io::Write;
 
 /// Writes a VTK XML unstructured grid (`.vtu`, ASCII) of triangles (cell type 5), with the same
-/// data as [`write_vtk`]: `vertex_class` and `region` always, plus the given point and cell
+/// data as [`write_vtk`](super::write_vtk): `vertex_class` and `region` always, plus the given point and cell
 /// fields. Coordinates and values are written with 17 significant digits.
 ///
 /// ```
