@@ -23,14 +23,9 @@ fn peak_mib() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
-/// User + system CPU seconds of this process, all threads (Linux `/proc/self/stat` fields 14
-/// and 15, in clock ticks of 1/100 s).
+/// User + system CPU seconds of this process, all threads (`None` where `/proc` is not there).
 fn cpu_seconds() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let after = &s[s.rfind(')')? + 1..];
-    let f: Vec<&str> = after.split_whitespace().collect();
-    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
+    elastic::evolver::process_cpu_seconds(std::process::id())
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

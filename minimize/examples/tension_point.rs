@@ -15,21 +15,9 @@ use minimize::{
     relax_tension, relax_tension_from, Protocol, TensionProgress, TensionProtocol, TensionStart,
 };
 
-/// CPU seconds (user + system) of this process so far, from /proc/self/stat; NaN if unreadable.
+/// CPU seconds (user + system) of this process so far; NaN where `/proc` is not there.
 fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    // Fields after the command name (which ends with ')'): utime and stime are the 12th and 13th.
-    let rest = stat.rsplit(')').next().unwrap_or("");
-    let f: Vec<f64> = rest
-        .split_whitespace()
-        .skip(11)
-        .take(2)
-        .filter_map(|s| s.parse().ok())
-        .collect();
-    match f.as_slice() {
-        [u, s] => (u + s) / 100.0,
-        _ => f64::NAN,
-    }
+    elastic::evolver::process_cpu_seconds(std::process::id()).unwrap_or(f64::NAN)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
