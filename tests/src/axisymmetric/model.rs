@@ -221,20 +221,31 @@ impl Meridian {
                 &h.each_ref().map(|r| &r[..]),
             );
         }
-        let mut row = w.len() - 1;
         let t = self.targets;
         let mut shifts = Vec::new();
-        // The area constraints: the solid's segments (when there is a solid), then the fluid's.
-        let mut areas = Vec::with_capacity(2);
+        // The global constraints, one row each: the solid's area (when there is a solid), the
+        // fluid's area, the enclosed volume; each a sum over its segments.
+        let mut constraints = Vec::with_capacity(3);
         if self.has_solid() {
-            areas.push((0..rim, t.solid_area));
+            constraints.push((0..rim, t.solid_area, false));
         }
-        areas.push((rim..n, t.fluid_area));
-        for (segments, target) in areas {
+        constraints.push((rim..n, t.fluid_area, false));
+        constraints.push((0..n, t.volume, true));
+        // Their rows follow the fluid spacing rows.
+        for (row, (segments, target, is_volume)) in (w.len() - 1..).zip(constraints) {
             shifts.push((row, target));
             for j in segments {
                 let nodes = [j, j + 1];
-                let (v, g, h) = hessian(|p| elements::area(&p), &Self::local::<4>(x, &nodes));
+                let (v, g, h) = hessian(
+                    |p| {
+                        if is_volume {
+                            elements::volume(&p)
+                        } else {
+                            elements::area(&p)
+                        }
+                    },
+                    &Self::local::<4>(x, &nodes),
+                );
                 add(
                     lambda[row],
                     Some(row),
@@ -244,20 +255,6 @@ impl Meridian {
                     &h.each_ref().map(|r| &r[..]),
                 );
             }
-            row += 1;
-        }
-        shifts.push((row, t.volume));
-        for j in 0..n {
-            let nodes = [j, j + 1];
-            let (v, g, h) = hessian(|p| elements::volume(&p), &Self::local::<4>(x, &nodes));
-            add(
-                lambda[row],
-                Some(row),
-                &nodes,
-                v,
-                &g,
-                &h.each_ref().map(|r| &r[..]),
-            );
         }
         for (row, target) in shifts {
             residual[nf + row] -= target;
