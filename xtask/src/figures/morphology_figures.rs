@@ -1,5 +1,5 @@
 //! Figures 3, 4 (A-D), S3 and S4, the mesh-convergence estimate of the Figure 3 energies and the Legendre check
-//! of the tension (issues 7 and 8), on `morphology`'s resumable sweep with `minimize::relax_composite` per point.
+//! of the tension, on `morphology`'s resumable sweep with `minimize::relax_composite` per point.
 //!
 //! # One sweep point
 //! Every point (α, φs, v̄, F) is relaxed twice with the composite protocol (SI section 4, step 5): on the mesh of
