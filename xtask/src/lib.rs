@@ -10,3 +10,4 @@ mod plot;
 mod render;
 mod report;
 pub mod scene;
+pub mod shard;

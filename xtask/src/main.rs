@@ -13,7 +13,7 @@ use std::{
 
 use clap::{Args, Parser, Subcommand};
 
-use xtask::{error::XtaskError, evolver_relax, figures, peers, scene};
+use xtask::{error::XtaskError, evolver_relax, figures, peers, scene, shard};
 
 /// Sculpting 2D crystals via membrane contractions: scenes, the paper's figures and comparisons.
 #[derive(Debug, Parser)]
@@ -35,6 +35,8 @@ enum Command {
     CompareEvolver(OutArgs),
     /// Our minimiser and Surface Evolver's relaxation side by side.
     CompareMinimizer(MinimizerArgs),
+    /// Join the results files of a sweep's shards (`--shard i/n`) into the file an unsharded run resumes from.
+    Merge(MergeArgs),
 }
 
 #[derive(Debug, Args)]
@@ -48,6 +50,13 @@ struct SceneArgs {
     /// Write the relaxed vesicle mesh (FILE.vtk, FILE.vtu or FILE.ply) into an existing folder.
     #[arg(long, value_name = "FILE")]
     mesh_out: Option<PathBuf>,
+    /// Run only the chains i, i + n, i + 2n, ... of the `[sweep]` (a cluster job array); overrides `sweep.shard`.
+    #[arg(long, value_name = "I/N", value_parser = shard_value)]
+    shard: Option<(usize, usize)>,
+    /// Write the `[sweep]` results to FILE instead of `sweep.output` (one file per shard; relative to the current
+    /// directory).
+    #[arg(long, value_name = "FILE")]
+    sweep_output: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -64,6 +73,25 @@ struct ReproduceArgs {
     /// Run the sweep points that an earlier run recorded as failed again.
     #[arg(long)]
     retry_failed: bool,
+    /// Compute only the chains i, i + n, ... of the Figure 3 sweep into OUT/fig3_sweep.csv and draw nothing (a
+    /// cluster job array; `merge` joins the shards).
+    #[arg(long, value_name = "I/N", value_parser = shard_value)]
+    shard: Option<(usize, usize)>,
+}
+
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// The merged results file: new, or a results file of the same sweep (its rows are kept).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// The shards' results files.
+    #[arg(value_name = "SHARD_FILES", required = true)]
+    inputs: Vec<PathBuf>,
+}
+
+/// `--shard` through clap: the same rule and message as everywhere else (`shard::shard_option`).
+fn shard_value(text: &str) -> Result<(usize, usize), String> {
+    shard::parse_shard(text).ok_or_else(|| shard::SHARD_RULE.to_string())
 }
 
 #[derive(Debug, Args)]
@@ -108,6 +136,9 @@ fn run(command: Command) -> Result<(), XtaskError> {
             if a.retry_failed {
                 args.push("--retry-failed".into());
             }
+            if let Some((i, n)) = a.shard {
+                args.extend(["--shard".to_string(), format!("{i}/{n}")]);
+            }
             figures::reproduce(&figures::Options::parse(&args)?)
         }
         Command::WorkPrecision(a) => peers::work_precision(&a.out),
@@ -125,6 +156,30 @@ fn run(command: Command) -> Result<(), XtaskError> {
             }
             evolver_relax::compare_minimizer(&args)
         }
+        Command::Merge(a) => {
+            let m = shard::merge(&a.inputs, &a.out)?;
+            eprintln!(
+                "merged {} shard file(s) into {}: {} rows{}{}",
+                a.inputs.len(),
+                a.out.display(),
+                m.rows,
+                if m.output_existed {
+                    " (its earlier rows kept)"
+                } else {
+                    ""
+                },
+                if m.failures > 0 {
+                    format!(
+                        ", {} failed points in {}",
+                        m.failures,
+                        morphology::sweep::failures_path(&a.out).display()
+                    )
+                } else {
+                    String::new()
+                }
+            );
+            Ok(())
+        }
     }
 }
 
@@ -139,11 +194,30 @@ fn path_arg(p: &Path) -> Result<String, XtaskError> {
 }
 
 fn run_scene(a: &SceneArgs) -> Result<(), XtaskError> {
-    let loaded = if a.file.as_os_str() == "-" {
+    let mut loaded = if a.file.as_os_str() == "-" {
         scene::load_stdin()?
     } else {
         scene::load(&a.file)?
     };
+    if a.shard.is_some() || a.sweep_output.is_some() {
+        let option = if a.shard.is_some() {
+            "--shard"
+        } else {
+            "--sweep-output"
+        };
+        let sweep = loaded.scene.sweep.as_mut().ok_or_else(|| {
+            XtaskError::Usage(format!(
+                "`{option}` applies to a sweep, and {} has no `[sweep]` section",
+                loaded.file
+            ))
+        })?;
+        if let Some((i, n)) = a.shard {
+            sweep.shard = Some(format!("{i}/{n}"));
+        }
+        if let Some(out) = &a.sweep_output {
+            sweep.output = out.clone();
+        }
+    }
     let out = scene::run_with(&loaded, a.mesh_out.as_deref())?;
     let text = if a.json {
         let mut t = serde_json::to_string(&out).map_err(|e| XtaskError::Io {

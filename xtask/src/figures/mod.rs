@@ -42,20 +42,29 @@ pub struct Options {
     pub full: bool,
     /// Run the Figure 3 points recorded as failed by an earlier run again (`--retry-failed`).
     pub retry_failed: bool,
+    /// `--shard i/n`: compute only this share of the sweep's chains into its results file, draw nothing.
+    pub shard: Option<(usize, usize)>,
 }
 
 impl Options {
-    /// Parses `[--out DIR] [--only a,b] [--full] [--retry-failed]`.
+    /// Parses `[--out DIR] [--only a,b] [--full] [--retry-failed] [--shard i/n]`.
     pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
         let mut out = PathBuf::from("figures");
         let mut only = Vec::new();
         let mut full = false;
         let mut retry_failed = false;
+        let mut shard = None;
         let mut it = args.iter();
         while let Some(a) = it.next() {
             match a.as_str() {
                 "--full" => full = true,
                 "--retry-failed" => retry_failed = true,
+                "--shard" => {
+                    let text = it
+                        .next()
+                        .ok_or_else(|| XtaskError::Usage(format!("`--shard` needs i/n: {}", crate::shard::SHARD_RULE)))?;
+                    shard = Some(crate::shard::shard_option(text)?);
+                }
                 "--out" => {
                     out = PathBuf::from(
                         it.next()
@@ -78,17 +87,33 @@ impl Options {
                 }
                 other => {
                     return Err(XtaskError::Usage(format!(
-                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST, --full, --retry-failed)"
+                        "unknown option `{other}` for reproduce-figures (valid: --out DIR, --only LIST, --full, --retry-failed, --shard i/n)"
                     )))
                 }
             }
         }
-        Ok(Self {
+        let opts = Self {
             out,
             only,
             full,
             retry_failed,
-        })
+            shard,
+        };
+        if let (Some((i, n)), false) = (opts.shard, opts.wants_sweep()) {
+            return Err(XtaskError::Usage(format!(
+                "`--shard` = \"{i}/{n}\" is invalid with `--only` {}: none of these figures runs a sweep (fig3, fig4, \
+                 figS4, fig2-shapes do)",
+                opts.only.join(",")
+            )));
+        }
+        Ok(opts)
+    }
+
+    /// Whether a requested figure needs the Figure 3 sweep.
+    fn wants_sweep(&self) -> bool {
+        ["fig3", "fig4", "figS4", "fig2-shapes"]
+            .iter()
+            .any(|f| self.wants(f))
     }
 
     fn wants(&self, fig: &str) -> bool {
@@ -102,6 +127,9 @@ pub const COMPOSITIONS_WT: [f64; 3] = [30.0, 50.0, 70.0];
 /// Runs the requested figures and writes REPORT.md.
 pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
     prepare_dir(&opts.out)?;
+    if let Some(shard) = opts.shard {
+        return sweep_shard(opts, shard);
+    }
     let mut report = Report::default();
     let start = Instant::now();
     if opts.wants("fig1b") {
@@ -139,8 +167,7 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
         report.timing("figS5: composite meshes", t.elapsed().as_secs_f64());
     }
     // Figures 3, 4, S4 and the predicted Figure 2 share one sweep; it runs only if one of them is requested.
-    if opts.wants("fig3") || opts.wants("fig4") || opts.wants("figS4") || opts.wants("fig2-shapes")
-    {
+    if opts.wants_sweep() {
         eprintln!("[fig3] energy sweep over (α, φs, v̄)");
         let sweep = morphology_figures::fig3_sweep(opts, &mut report)?;
         if opts.wants("fig3") {
@@ -216,5 +243,24 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
     report.timing("total", start.elapsed().as_secs_f64());
     write_atomic(&opts.out.join("REPORT.md"), report.render().as_bytes())?;
     eprintln!("wrote {}", opts.out.join("REPORT.md").display());
+    Ok(())
+}
+
+/// `--shard i/n`: runs this shard's chains of the Figure 3 sweep (the one sweep the figures run) into
+/// `OUT/fig3_sweep.csv` and stops: the figures and REPORT.md need every point, so a shard draws none of them.
+fn sweep_shard(opts: &Options, (i, n): (usize, usize)) -> Result<(), XtaskError> {
+    eprintln!(
+        "[shard {i}/{n}] only the Figure 3 sweep's chains of this shard are computed; no figure and no REPORT.md is \
+         written (they need every point)"
+    );
+    let sweep = morphology_figures::fig3_sweep(opts, &mut Report::default())?;
+    let results = opts.out.join("fig3_sweep.csv");
+    eprintln!(
+        "shard {i}/{n} done: {} points in {}; figures not drawn. Merge the shards' files with `cargo xtask merge --out \
+         DIR/fig3_sweep.csv SHARD_FILES...`, then run reproduce-figures --out DIR{} without --shard (docs/cluster.md)",
+        sweep.rows.len(),
+        results.display(),
+        if opts.full { " --full" } else { "" }
+    );
     Ok(())
 }

@@ -460,7 +460,7 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
         &points,
         &results,
         &settings,
-        (0, 1),
+        opts.shard.unwrap_or((0, 1)),
         opts.retry_failed,
     )?;
     let wall = start.elapsed().as_secs_f64();

@@ -168,20 +168,13 @@ fn check_list(
 }
 
 fn parse_shard(ctx: &Ctx, text: &str) -> Result<(usize, usize), XtaskError> {
-    let bad = || {
+    crate::shard::parse_shard(text).ok_or_else(|| {
         ctx.invalid(
             "sweep.shard",
             format!("\"{text}\""),
-            "must be \"i/n\" with integers n >= 1 and 0 <= i < n",
+            crate::shard::SHARD_RULE,
         )
-    };
-    let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let i: usize = i.trim().parse().map_err(|_| bad())?;
-    let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if n == 0 || i >= n {
-        return Err(bad());
-    }
-    Ok((i, n))
+    })
 }
 
 /// The validated inputs of a sweep.
