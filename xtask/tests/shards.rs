@@ -373,3 +373,89 @@ fn a_reproduce_shard_writes_the_sweep_file_and_no_figure() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The reproduce-figures end of the workflow: a finished quick sweep (the fixture written by a real run) split into
+/// the files of shards 0/3, 1/3 and 2/3 (by chain, as `--shard` splits it), merged into `OUT/fig3_sweep.csv`, gives
+/// the figure CSVs of the unsplit file byte for byte, and the drawing run computes no point.
+#[test]
+fn merged_quick_shards_draw_the_figures_of_one_run() {
+    let dir = workdir("figures");
+    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/quick_fig3_sweep.csv");
+    let text = std::fs::read_to_string(&fixture).unwrap();
+    let mut lines = text.lines();
+    let head = lines.next().unwrap();
+    // Chains in grid order (α, then φs) of the quick profile.
+    let chains: Vec<(&str, &str)> = ["1", "1.4", "2.1"]
+        .iter()
+        .flat_map(|a| ["0.02", "0.08"].map(|p| (*a, p)))
+        .collect();
+    let mut shards = vec![format!("{head}\n"); 3];
+    for l in lines {
+        let cells: Vec<&str> = l.split(',').collect();
+        let chain = chains
+            .iter()
+            .position(|c| *c == (cells[0], cells[1]))
+            .unwrap();
+        shards[chain % 3].push_str(&format!("{l}\n"));
+    }
+    for (i, s) in shards.iter().enumerate() {
+        assert_eq!(
+            s.lines().count(),
+            1 + 6,
+            "shard {i}: two chains of three points"
+        );
+        std::fs::write(dir.join(format!("shard-{i}.csv")), s).unwrap();
+    }
+    std::fs::create_dir_all(dir.join("merged")).unwrap();
+    let out = xtask(
+        &dir,
+        &[
+            "merge",
+            "--out",
+            "merged/fig3_sweep.csv",
+            "shard-0.csv",
+            "shard-1.csv",
+            "shard-2.csv",
+        ],
+    )
+    .output()
+    .unwrap();
+    assert_success(&out);
+    std::fs::create_dir_all(dir.join("one")).unwrap();
+    std::fs::copy(&fixture, dir.join("one/fig3_sweep.csv")).unwrap();
+    for out_dir in ["merged", "one"] {
+        let out = xtask(
+            &dir,
+            &[
+                "reproduce-figures",
+                "--only",
+                "fig4,figS4",
+                "--out",
+                out_dir,
+            ],
+        )
+        .output()
+        .unwrap();
+        let stderr = assert_success(&out);
+        assert!(!stderr.contains("ETA"), "no point was computed: {stderr}");
+        let report = std::fs::read_to_string(dir.join(out_dir).join("REPORT.md")).unwrap();
+        assert!(
+            report.contains("0 points computed, 18 already in the file"),
+            "{report}"
+        );
+    }
+    for csv in [
+        "fig4_total_energy.csv",
+        "fig4_preferred_shape.csv",
+        "figS4_state_diagram.csv",
+    ] {
+        let a = std::fs::read(dir.join("merged").join(csv)).unwrap();
+        let b = std::fs::read(dir.join("one").join(csv)).unwrap();
+        assert!(!a.is_empty());
+        assert!(
+            a == b,
+            "{csv} differs between the merged shards and one run"
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
