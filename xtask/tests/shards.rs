@@ -459,3 +459,28 @@ fn merged_quick_shards_draw_the_figures_of_one_run() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The library's parser of the reproduce-figures options (`figures::Options::parse`) takes `--shard` under the
+/// same rule as the command line.
+#[test]
+fn the_options_parser_takes_shard_under_the_same_rule() {
+    let parse = |args: &[&str]| {
+        let args: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+        xtask::figures::Options::parse(&args)
+    };
+    assert_eq!(parse(&["--shard", "1/3"]).unwrap().shard, Some((1, 3)));
+    assert_eq!(parse(&["--full"]).unwrap().shard, None);
+    assert_eq!(
+        parse(&["--only", "fig4", "--shard", "0/2"]).unwrap().shard,
+        Some((0, 2))
+    );
+    for bad in [
+        &["--shard", "3/3"][..],
+        &["--shard"],
+        &["--only", "fig1b,fig5", "--shard", "0/2"],
+    ] {
+        let e = parse(bad).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{bad:?}");
+        assert!(e.to_string().contains("`--shard`"), "{bad:?}: {e}");
+    }
+}

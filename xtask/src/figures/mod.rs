@@ -60,9 +60,7 @@ impl Options {
                 "--full" => full = true,
                 "--retry-failed" => retry_failed = true,
                 "--shard" => {
-                    let text = it
-                        .next()
-                        .ok_or_else(|| XtaskError::Usage(format!("`--shard` needs i/n: {}", crate::shard::SHARD_RULE)))?;
+                    let text = it.next().map_or("", String::as_str);
                     shard = Some(crate::shard::shard_option(text)?);
                 }
                 "--out" => {
