@@ -484,3 +484,40 @@ fn the_options_parser_takes_shard_under_the_same_rule() {
         assert!(e.to_string().contains("`--shard`"), "{bad:?}: {e}");
     }
 }
+
+/// `--shard` overrides the scene's `sweep.shard` and `--sweep-output` its `sweep.output`: with one chain, the file's
+/// shard 0/2 would compute it, the command line's 1/2 computes nothing and creates its own results file only.
+#[test]
+fn the_command_line_overrides_the_scenes_shard_and_output() {
+    let dir = workdir("override");
+    std::fs::write(
+        dir.join("s.toml"),
+        "[sweep]\nalphas = [1.0]\nsolid_area_fractions = [0.08]\nreduced_volumes = [0.99]\nfacets = 400\n\
+         output = \"sweep.csv\"\nshard = \"0/2\"\n",
+    )
+    .unwrap();
+    let v = json(
+        &xtask(
+            &dir,
+            &[
+                "scene",
+                "s.toml",
+                "--json",
+                "--shard",
+                "1/2",
+                "--sweep-output",
+                "mine.csv",
+            ],
+        )
+        .output()
+        .unwrap(),
+    );
+    assert_eq!(v["sweep"]["points"].as_array().unwrap().len(), 0, "{v}");
+    assert_eq!(v["sweep"]["output"], "mine.csv");
+    assert!(!dir.join("sweep.csv").exists());
+    assert_eq!(
+        std::fs::read_to_string(dir.join("mine.csv")).unwrap(),
+        format!("{}\n", header())
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
