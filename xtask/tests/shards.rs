@@ -239,6 +239,20 @@ fn merge_refuses_foreign_and_conflicting_files_and_writes_nothing() {
         &["different values"],
     );
     assert!(!dir.join("m.csv").exists());
+    // A shard file that a sweep is still writing (here: this process holds its lock).
+    let lock = morphology::sweep::OutputLock::acquire(&dir.join("b.csv")).unwrap();
+    refused(
+        &dir,
+        &["merge", "--out", "m.csv", "a.csv", "b.csv"],
+        2,
+        &[
+            "b.csv",
+            "another run is writing",
+            &std::process::id().to_string(),
+        ],
+    );
+    drop(lock);
+    assert!(!dir.join("m.csv").exists());
     // No shard file at all: clap's usage error.
     refused(&dir, &["merge", "--out", "m.csv"], 2, &["SHARD_FILES"]);
     // Overlapping shards with equal rows merge to each row once; the output's own rows are kept.
