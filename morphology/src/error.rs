@@ -15,6 +15,25 @@ pub enum MorphologyError {
         /// The valid range.
         valid: String,
     },
+    /// A held tension is outside the range a shape's energy curve reaches: that shape was not computed there (the
+    /// fixed-tension comparison never clamps to the nearest computed state).
+    #[error(
+        "α = {alpha} at φs = {solid_area_fraction}: τR²/B = {reduced_tension} is not computed; its curve reaches \
+         τR²/B in [{:.4e}, {:.4e}] on v̄ in [{}, {}] (compute states closer to the sphere, or at fixed tension)",
+        reachable.0, reachable.1, reduced_volumes.0, reduced_volumes.1
+    )]
+    TensionNotComputed {
+        /// Outline ratio α of the shape.
+        alpha: f64,
+        /// Solid area fraction φs.
+        solid_area_fraction: f64,
+        /// The held reduced tension τR²/B.
+        reduced_tension: f64,
+        /// The lowest and highest τR²/B of the shape's curve.
+        reachable: (f64, f64),
+        /// The v̄ range of the curve.
+        reduced_volumes: (f64, f64),
+    },
     /// A results file could not be read, parsed or written.
     #[error("{path}: {message}")]
     ResultsFile {

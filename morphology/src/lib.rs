@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod error;
+pub mod fixed_tension;
 pub mod legendre;
 pub mod line_energy;
 pub mod processing;

@@ -257,6 +257,49 @@ pub fn reduced_volume_at_tension(
     (rising.or(any).unwrap_or(v[imax]), Inflation::Within)
 }
 
+/// Every α's energy curve at `phi` (interpolated in φs), in increasing α: an error if `phi` is outside the swept
+/// range, fewer than two shapes were swept, or some α has no curve there (every shape of the sweep takes part, as
+/// in Figure 4: a missing curve is an error, not a smaller contest).
+pub(crate) fn curves_at(landscape: &EnergyLandscape, phi: f64) -> Result<Vec<(f64, EnergyCurve)>> {
+    if !(phi.is_finite() && landscape.covers(phi)) {
+        let f = landscape.solid_area_fractions();
+        return Err(MorphologyError::OutOfRange {
+            field: "solid_area_fraction",
+            value: phi.to_string(),
+            valid: format!(
+                "within the swept range [{}, {}] (no extrapolation)",
+                f[0],
+                f[f.len() - 1]
+            ),
+        });
+    }
+    if landscape.alphas().len() < 2 {
+        return Err(MorphologyError::OutOfRange {
+            field: "alphas",
+            value: format!("{:?}", landscape.alphas()),
+            valid: "at least two shapes to choose between".into(),
+        });
+    }
+    let mut curves = Vec::with_capacity(landscape.alphas().len());
+    let mut missing = Vec::new();
+    for &a in landscape.alphas() {
+        match landscape.curve(a, phi) {
+            Some(c) => curves.push((a, c)),
+            None => missing.push(a),
+        }
+    }
+    if !missing.is_empty() {
+        return Err(MorphologyError::OutOfRange {
+            field: "alphas",
+            value: format!("α = {missing:?} without an energy curve at φs = {phi}"),
+            valid:
+                "every α of the sweep needs 3 or more converged v̄ on the swept φs next to this one"
+                    .into(),
+        });
+    }
+    Ok(curves)
+}
+
 /// The predicted shape of a crystal of area fraction φs on a vesicle at membrane tension τ.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShapePrediction {
@@ -310,18 +353,6 @@ pub fn predict_shape(
     scale: &LineEnergyScale,
 ) -> Result<ShapePrediction> {
     let phi = solid_area_fraction;
-    if !(phi.is_finite() && landscape.covers(phi)) {
-        let f = landscape.solid_area_fractions();
-        return Err(MorphologyError::OutOfRange {
-            field: "solid_area_fraction",
-            value: phi.to_string(),
-            valid: format!(
-                "within the swept range [{}, {}] (no extrapolation)",
-                f[0],
-                f[f.len() - 1]
-            ),
-        });
-    }
     if !(tension_mn_per_m.is_finite() && tension_mn_per_m >= 0.0) {
         return Err(MorphologyError::OutOfRange {
             field: "tension_mn_per_m",
@@ -329,31 +360,7 @@ pub fn predict_shape(
             valid: "must be finite and >= 0".into(),
         });
     }
-    if landscape.alphas().len() < 2 {
-        return Err(MorphologyError::OutOfRange {
-            field: "alphas",
-            value: format!("{:?}", landscape.alphas()),
-            valid: "at least two shapes to choose between".into(),
-        });
-    }
-    // Every shape of the sweep takes part, as in Figure 4: a missing curve is an error, not a smaller contest.
-    let mut curves = Vec::with_capacity(landscape.alphas().len());
-    let mut missing = Vec::new();
-    for &a in landscape.alphas() {
-        match landscape.curve(a, phi) {
-            Some(c) => curves.push((a, c)),
-            None => missing.push(a),
-        }
-    }
-    if !missing.is_empty() {
-        return Err(MorphologyError::OutOfRange {
-            field: "alphas",
-            value: format!("α = {missing:?} without an energy curve at φs = {phi}"),
-            valid:
-                "every α of the sweep needs 3 or more converged v̄ on the swept φs next to this one"
-                    .into(),
-        });
-    }
+    let curves = curves_at(landscape, phi)?;
     let (reference_alpha, reference) = &curves[0];
     let tau = legendre::tension_along_curve(&reference.reduced_volumes, &reference.energies, phi)?;
     let radius_um = 0.5 * scale.diameter_um;
@@ -420,7 +427,7 @@ pub fn predict_shape(
 
 /// σ* (k_BT/nm) at one (φs, v̄): the largest line energy at which some shape beats the reference one in total energy,
 /// from e_ref + s p_ref/(8π) = e_α + s p_α/(8π) with s = Rσ/B and p = P/R.
-fn critical_line_energy(
+pub(crate) fn critical_line_energy(
     points: &[EnergyPoint],
     reference_alpha: f64,
     scale: &LineEnergyScale,
