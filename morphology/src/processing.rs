@@ -426,8 +426,20 @@ pub fn predict_shape(
 }
 
 /// σ* (k_BT/nm) at one (φs, v̄): the largest line energy at which some shape beats the reference one in total energy,
-/// from e_ref + s p_ref/(8π) = e_α + s p_α/(8π) with s = Rσ/B and p = P/R.
-pub(crate) fn critical_line_energy(
+/// from e_ref + s p_ref/(8π) = e_α + s p_α/(8π) with s = Rσ/B and p = P/R (`energy_over_8pi_b` is the elastic
+/// energy, or the free energy at fixed tension). `None` if no shape has a lower energy than the reference.
+///
+/// ```
+/// use morphology::{processing::critical_line_energy, selection::EnergyPoint, LineEnergyScale};
+/// let p = |alpha: f64, e: f64| EnergyPoint { alpha, solid_area_fraction: 0.05, reduced_volume: 0.99,
+///                                          energy_over_8pi_b: e, energy_error_estimate: 0.0 };
+/// let scale = LineEnergyScale::default();
+/// // The star saves elastic energy: below σ* it wins.
+/// let s = critical_line_energy(&[p(1.0, 2.0), p(1.4, 1.5)], 1.0, &scale).unwrap().unwrap();
+/// assert!(s > 0.0);
+/// assert_eq!(critical_line_energy(&[p(1.0, 1.0), p(1.4, 1.5)], 1.0, &scale).unwrap(), None);
+/// ```
+pub fn critical_line_energy(
     points: &[EnergyPoint],
     reference_alpha: f64,
     scale: &LineEnergyScale,

@@ -170,7 +170,7 @@ pub(super) fn relax_protocol(
 }
 
 /// The protocol of [`relax`] (mesh spec, t/R, ν, v̄; sequential factorisations).
-pub(super) fn point_protocol(
+pub(crate) fn point_protocol(
     p: &SweepPoint,
     facets: usize,
     s: &PointSettings,

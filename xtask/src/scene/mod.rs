@@ -20,6 +20,7 @@
 
 mod membrane;
 mod phase_stage;
+mod prediction_stage;
 mod sweep_settings;
 mod sweep_stage;
 mod tension_stage;
@@ -33,6 +34,7 @@ use crate::error::XtaskError;
 
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
+pub use prediction_stage::{PredictionOutput, PredictionPoint, PredictionSection, ShapeAtTension};
 pub use sweep_settings::{protocol_fingerprint, SWEEP_PROTOCOL_VERSION};
 pub use sweep_stage::{SelectionOutput, SelectionSection, SweepOutput, SweepSection};
 pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
@@ -65,6 +67,8 @@ pub struct Scene {
     pub sweep: Option<SweepSection>,
     /// Line-energy scales of the shape selection on the sweep's energies (needs `[sweep]`).
     pub selection: Option<SelectionSection>,
+    /// The shape prediction for one vesicle at its membrane tension; its presence runs the prediction stage.
+    pub prediction: Option<PredictionSection>,
 }
 
 /// A scene with the file it came from (for error messages and relative paths).
@@ -96,6 +100,9 @@ pub struct SceneOutput {
     /// The shape selection (`[selection]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub selection: Option<Vec<SelectionOutput>>,
+    /// The shape prediction (`[prediction]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prediction: Option<PredictionOutput>,
 }
 
 /// Reads and parses a scene file; schema errors carry the TOML line and column. Relative paths inside it are
@@ -160,6 +167,7 @@ struct Stages {
     tension: bool,
     vesicle: bool,
     sweep: bool,
+    prediction: bool,
 }
 
 impl Stages {
@@ -175,6 +183,7 @@ impl Stages {
                     .as_ref()
                     .is_some_and(|v| v.reduced_volume.is_some()),
             sweep: sc.sweep.is_some(),
+            prediction: sc.prediction.is_some(),
         }
     }
 }
@@ -200,14 +209,14 @@ fn check_sections(
         ));
     }
     if let Some(v) = &sc.vesicle {
-        if !st.tension && !st.vesicle {
+        if !st.tension && !st.vesicle && !st.prediction {
             return Err(ctx.invalid(
                 "vesicle",
                 "given",
                 "no stage uses it: add `[cooling]` for the tension history or `reduced_volume` for a minimisation",
             ));
         }
-        if let (Some(d), false) = (v.diameter_um, st.tension) {
+        if let (Some(d), false) = (v.diameter_um, st.tension || st.prediction) {
             return Err(ctx.invalid(
                 "vesicle.diameter_um",
                 d,
@@ -230,12 +239,13 @@ fn check_sections(
             "selects among the energies of a sweep: add a `[sweep]` section",
         ));
     }
-    if !(st.phase || st.tension || st.vesicle || st.sweep) {
+    if !(st.phase || st.tension || st.vesicle || st.sweep || st.prediction) {
         return Err(ctx.invalid(
             "scene",
             "no stage",
             "asks for no computation: add `[phase]` (phase diagram), `[cooling]` or `[tension]` (tension history), \
-             `[domain]`, `[mesh]`, `[elasticity]` or `vesicle.reduced_volume` (vesicle minimisation), or `[sweep]`",
+             `[domain]`, `[mesh]`, `[elasticity]` or `vesicle.reduced_volume` (vesicle minimisation), `[sweep]`, or \
+             `[prediction]` (the crystal shape at the membrane's tension)",
         ));
     }
     if let Some(p) = mesh_out {
@@ -308,6 +318,14 @@ pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOu
         Some(s) => Some(s.validate(&ctx)?),
         None => None,
     };
+    let prediction_plan = match &sc.prediction {
+        Some(p) => Some(p.validate(
+            &ctx,
+            sc.vesicle.as_ref().and_then(|v| v.diameter_um),
+            sc.cooling.is_some(),
+        )?),
+        None => None,
+    };
     let phase = match (&sc.phase, &membrane) {
         (Some(section), Some(m)) => Some(section.run(&ctx, m)?),
         _ => None,
@@ -335,12 +353,17 @@ pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOu
         }
         _ => (None, None),
     };
+    let prediction = match &prediction_plan {
+        Some(plan) => Some(prediction_stage::run(&ctx, plan, tension.as_ref())?),
+        None => None,
+    };
     Ok(SceneOutput {
         phase,
         tension,
         vesicle,
         sweep,
         selection,
+        prediction,
     })
 }
 
@@ -445,6 +468,9 @@ pub fn summary(out: &SceneOutput) -> String {
     }
     if let Some(sel) = &out.selection {
         s.push_str(&sweep_stage::selection_summary(sel));
+    }
+    if let Some(p) = &out.prediction {
+        s.push_str(&p.summary());
     }
     s
 }
