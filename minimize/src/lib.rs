@@ -35,7 +35,7 @@ pub use protocol::{
     relax_composite, relax_composite_from, BranchTension, Polish, Progress, Protocol, Relaxation,
     Stage, StageRecord, Start,
 };
-pub use richardson::{richardson, Richardson};
+pub use richardson::{richardson, richardson_two_level, Richardson, TwoLevel};
 pub use solver::{
     Counts, FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, RestorationMetric,
     Settings, State, StepKind,

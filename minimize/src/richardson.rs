@@ -109,6 +109,61 @@ fn observed_order(h: [f64; 3], e: [f64; 3]) -> Option<f64> {
     Some(0.5 * (lo + hi))
 }
 
+/// The two-level Richardson value of a coarse and a fine energy and the error bound of the fine one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoLevel {
+    /// E∞ = E_f + (E_f − E_c)/(r − 1).
+    pub extrapolated: f64,
+    /// |E_f − E_c| · max(1, 1/(r − 1)).
+    pub error_estimate: f64,
+}
+
+/// Two-level Richardson extrapolation in the facet count: with edge length h ∝ N^{-1/2} and a second-order
+/// discretisation error, E(N) = E∞ + C/N, so two meshes with the facet ratio r = N_f/N_c > 1 give
+///
+/// E∞ = E_f + (E_f − E_c)/(r − 1),
+///
+/// and the error of the fine energy is bounded by |E_f − E_c| · max(1, 1/(r − 1)): |E_f − E_c| bounds
+/// |E_f − E∞| = |E_f − E_c|/(r^{p/2} − 1) for every order p ≥ 1 at r ≥ 4 and for p = 2 from r = 2; below r = 2
+/// the p = 2 correction itself is the larger. Unlike [`richardson`] (mesh sizes, observed order) the order is
+/// fixed at two and the input is the measured facet ratio. `coarse` and `fine` must be finite, `facet_ratio` > 1.
+///
+/// ```
+/// // E(N) = 1 + 40/N at N = 200 and 800: E∞ = 1 is recovered; the bound is the difference itself.
+/// let (ec, ef) = (1.0 + 40.0 / 200.0, 1.0 + 40.0 / 800.0);
+/// let r = minimize::richardson_two_level(ec, ef, 4.0).unwrap();
+/// assert!((r.extrapolated - 1.0).abs() < 1e-15);
+/// assert_eq!(r.error_estimate, (ef - ec).abs());
+/// // A facet ratio below 2: the p = 2 correction is the bound.
+/// let r = minimize::richardson_two_level(1.2, 1.1, 1.5).unwrap();
+/// assert!((r.error_estimate - 0.2).abs() < 1e-12);
+/// assert!(minimize::richardson_two_level(1.2, 1.1, 1.0).is_err());
+/// ```
+pub fn richardson_two_level(
+    coarse: f64,
+    fine: f64,
+    facet_ratio: f64,
+) -> Result<TwoLevel, MinimizeError> {
+    if facet_ratio.is_nan() || facet_ratio <= 1.0 {
+        return Err(MinimizeError::InvalidInput {
+            field: "facet ratio",
+            value: facet_ratio.to_string(),
+            expected: "fine over coarse facet count, greater than 1",
+        });
+    }
+    if !(coarse.is_finite() && fine.is_finite()) {
+        return Err(MinimizeError::InvalidInput {
+            field: "energies",
+            value: format!("coarse {coarse}, fine {fine}"),
+            expected: "finite",
+        });
+    }
+    Ok(TwoLevel {
+        extrapolated: fine + (fine - coarse) / (facet_ratio - 1.0),
+        error_estimate: (fine - coarse).abs() * (1.0 / (facet_ratio - 1.0)).max(1.0),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
