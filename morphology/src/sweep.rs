@@ -22,7 +22,8 @@
 //! their files.
 //!
 //! The sweep knows nothing about meshes or solvers: the caller passes a closure that minimises one point, given
-//! the warm-start state of the previous point of its chain, and returns the extra columns and the state.
+//! the warm-start state of the previous point of its chain, and returns the extra columns and the state, or its own
+//! typed error (kept as [`PointFailure::Solver`] in the report).
 
 mod lock;
 mod results;
@@ -128,15 +129,81 @@ pub struct SweepOptions {
     pub retry_failed: bool,
 }
 
-/// What happened to one point.
+/// What happened to one point; `E` is the error type of the solve closure ([`run`]).
 #[derive(Debug, Clone, PartialEq)]
-pub enum PointOutcome {
+pub enum PointOutcome<E> {
     /// Computed in this run; the values in column order.
     Done(Vec<f64>),
     /// Already in the results file.
     Skipped,
-    /// The solver failed; its message.
-    Failed(String),
+    /// No row: the solver failed, returned unusable values, or failed in an earlier run.
+    Failed(PointFailure<E>),
+}
+
+/// Why a point has no row. Its text (`Display`) is what the failures file records.
+///
+/// ```
+/// use morphology::sweep::PointFailure;
+/// let f: PointFailure<std::io::Error> = PointFailure::NonFinite { column: "energy".into(), value: f64::NAN };
+/// assert_eq!(f.to_string(), "non-finite value NaN for column `energy`");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointFailure<E> {
+    /// The solve closure's own error, kept as its typed value.
+    Solver(E),
+    /// The solver returned another number of values than there are value columns.
+    ValueCount {
+        /// Values returned.
+        returned: usize,
+        /// Value columns of the sweep.
+        expected: usize,
+    },
+    /// A value is NaN or infinite (no such value reaches the results file).
+    NonFinite {
+        /// The column of the value.
+        column: String,
+        /// The value.
+        value: f64,
+    },
+    /// An earlier run recorded the point as failed and [`SweepOptions::retry_failed`] is off.
+    Recorded {
+        /// The recorded message.
+        message: String,
+        /// The failures file holding it.
+        failures_file: PathBuf,
+    },
+}
+
+impl<E: std::fmt::Display> std::fmt::Display for PointFailure<E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Solver(e) => write!(f, "{e}"),
+            Self::ValueCount { returned, expected } => write!(
+                f,
+                "the solver returned {returned} values for {expected} columns"
+            ),
+            Self::NonFinite { column, value } => {
+                write!(f, "non-finite value {value} for column `{column}`")
+            }
+            Self::Recorded {
+                message,
+                failures_file,
+            } => write!(
+                f,
+                "{message} (recorded by an earlier run in {}; retry_failed runs it again)",
+                failures_file.display()
+            ),
+        }
+    }
+}
+
+impl<E: std::error::Error + 'static> std::error::Error for PointFailure<E> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Solver(e) => Some(e),
+            _ => None,
+        }
+    }
 }
 
 /// Progress of a running sweep, passed to the observer after every point.
@@ -154,12 +221,12 @@ pub struct Progress {
 
 /// The result of a sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepReport {
+pub struct SweepReport<E> {
     /// Every point of this shard with its outcome, in input order.
-    pub points: Vec<(SweepPoint, PointOutcome)>,
+    pub points: Vec<(SweepPoint, PointOutcome<E>)>,
 }
 
-impl SweepReport {
+impl<E> SweepReport<E> {
     /// Count of (done, skipped, failed).
     pub fn counts(&self) -> (usize, usize, usize) {
         let mut c = (0, 0, 0);
@@ -325,7 +392,8 @@ pub fn read_results(results: &Path, options: &SweepOptions) -> Result<Vec<(Sweep
 /// Runs the sweep: every point of the shard not yet in `results` is minimised by `solve` and appended.
 ///
 /// `solve(point, warm)` receives the state returned for the previous point of the same chain (or `None`) and
-/// returns the values of `options.value_columns` and the state to pass on. Values must be finite: a non-finite
+/// returns the values of `options.value_columns` and the state to pass on, or its typed error (kept in
+/// [`PointFailure::Solver`]; its text goes to the failures file). Values must be finite: a non-finite
 /// value turns the point into a failure, so that no NaN reaches the file. `observe` is called after every point.
 ///
 /// ```
@@ -336,7 +404,8 @@ pub fn read_results(results: &Path, options: &SweepOptions) -> Result<Vec<(Sweep
 /// let opts = SweepOptions { value_columns: vec!["energy_over_8pi_b".into()],
 ///                           settings: vec![("thickness_over_radius".into(), 1e-4)], shard: (0, 1),
 ///                           continuation: Continuation::Inflating, retry_failed: false };
-/// let solve = |p: &morphology::sweep::SweepPoint, _warm: Option<f64>| -> Result<(Vec<f64>, f64), String> {
+/// let solve = |p: &morphology::sweep::SweepPoint, _warm: Option<f64>|
+///     -> Result<(Vec<f64>, f64), std::convert::Infallible> {
 ///     Ok((vec![1.0 / (1.0 - p.reduced_volume)], p.reduced_volume))
 /// };
 /// let first = run(&points, &file, &opts, solve, |_| {}).unwrap();
@@ -348,16 +417,17 @@ pub fn read_results(results: &Path, options: &SweepOptions) -> Result<Vec<(Sweep
 /// assert_eq!(changed.counts(), (4, 0, 0)); // another setting: computed again, not served stale
 /// std::fs::remove_dir_all(dir).unwrap();
 /// ```
-pub fn run<S, F, O>(
+pub fn run<S, E, F, O>(
     points: &[SweepPoint],
     results: &Path,
     options: &SweepOptions,
     solve: F,
     observe: O,
-) -> Result<SweepReport>
+) -> Result<SweepReport<E>>
 where
     S: Send,
-    F: Fn(&SweepPoint, Option<S>) -> std::result::Result<(Vec<f64>, S), String> + Sync,
+    E: std::error::Error + Send + Sync + 'static,
+    F: Fn(&SweepPoint, Option<S>) -> std::result::Result<(Vec<f64>, S), E> + Sync,
     O: Fn(Progress) + Sync,
 {
     let (shard_i, shard_n) = options.shard;
@@ -399,9 +469,9 @@ where
     let file = Mutex::new(results_file);
     let finished = Mutex::new(0usize);
     let start = Instant::now();
-    let outcomes: Vec<Vec<(usize, PointOutcome)>> = chains
+    let outcomes: Vec<Vec<(usize, PointOutcome<E>)>> = chains
         .par_iter()
-        .map(|chain| -> Result<Vec<(usize, PointOutcome)>> {
+        .map(|chain| -> Result<Vec<(usize, PointOutcome<E>)>> {
             let mut warm: Option<S> = None;
             let mut out = Vec::with_capacity(chain.len());
             for &i in chain {
@@ -416,26 +486,25 @@ where
                     warm = None;
                     out.push((
                         i,
-                        PointOutcome::Failed(format!(
-                            "{message} (recorded by an earlier run in {}; retry_failed runs it again)",
-                            failures.display()
-                        )),
+                        PointOutcome::Failed(PointFailure::Recorded {
+                            message: message.clone(),
+                            failures_file: failures.clone(),
+                        }),
                     ));
                     continue;
                 }
                 let outcome = match solve(p, warm.take()) {
                     Ok((values, state)) => {
                         if values.len() != options.value_columns.len() {
-                            PointOutcome::Failed(format!(
-                                "the solver returned {} values for {} columns",
-                                values.len(),
-                                options.value_columns.len()
-                            ))
+                            PointOutcome::Failed(PointFailure::ValueCount {
+                                returned: values.len(),
+                                expected: options.value_columns.len(),
+                            })
                         } else if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                            PointOutcome::Failed(format!(
-                                "non-finite value {} for column `{}`",
-                                values[k], options.value_columns[k]
-                            ))
+                            PointOutcome::Failed(PointFailure::NonFinite {
+                                column: options.value_columns[k].clone(),
+                                value: values[k],
+                            })
                         } else {
                             let mut cells = identity_cells(p, options);
                             cells.extend(values.iter().map(f64::to_string));
@@ -444,11 +513,11 @@ where
                             PointOutcome::Done(values)
                         }
                     }
-                    Err(message) => PointOutcome::Failed(message),
+                    Err(e) => PointOutcome::Failed(PointFailure::Solver(e)),
                 };
-                if let PointOutcome::Failed(message) = &outcome {
+                if let PointOutcome::Failed(failure) = &outcome {
                     let mut cells = identity_cells(p, options);
-                    cells.push(message.replace(['\n', '\r'], " "));
+                    cells.push(failure.to_string().replace(['\n', '\r'], " "));
                     record_failure(&failures_file, &failures, &failures_layout, &cells)?;
                 }
                 out.push((i, outcome));
@@ -468,7 +537,7 @@ where
             Ok(out)
         })
         .collect::<Result<_>>()?;
-    let mut by_index: BTreeMap<usize, PointOutcome> = outcomes.into_iter().flatten().collect();
+    let mut by_index: BTreeMap<usize, PointOutcome<E>> = outcomes.into_iter().flatten().collect();
     let mut report = Vec::with_capacity(by_index.len());
     for (i, p) in points.iter().enumerate() {
         if let Some(o) = by_index.remove(&i) {

@@ -37,7 +37,7 @@ fn options() -> SweepOptions {
 /// A stand-in solver: a smooth function of the point, and whether it was warm-started.
 fn solve(
     delay: Duration,
-) -> impl Fn(&SweepPoint, Option<f64>) -> Result<(Vec<f64>, f64), String> + Sync {
+) -> impl Fn(&SweepPoint, Option<f64>) -> Result<(Vec<f64>, f64), std::io::Error> + Sync {
     move |p, warm| {
         std::thread::sleep(delay);
         let e = 1.0 + p.solid_area_fraction / (1.0 - p.reduced_volume) / p.alpha;
@@ -181,11 +181,16 @@ fn continuation_warm_starts_along_reduced_volume_and_rejects_nan() {
     assert_eq!(report.counts(), (3, 0, 0));
 
     let nan_file = dir.join("nan.csv");
-    let bad = |_: &SweepPoint, _: Option<f64>| -> Result<(Vec<f64>, f64), String> {
+    let bad = |_: &SweepPoint, _: Option<f64>| -> Result<(Vec<f64>, f64), std::io::Error> {
         Ok((vec![f64::NAN, 0.0], 0.0))
     };
     let r = run(&pts, &nan_file, &options(), bad, |_| {}).unwrap();
     assert_eq!(r.counts(), (0, 0, 3));
+    assert!(r.points.iter().all(|(_, o)| matches!(
+        o,
+        morphology::sweep::PointOutcome::Failed(morphology::sweep::PointFailure::NonFinite { column, .. })
+            if column == "energy_over_8pi_b"
+    )));
     assert!(data_lines(&nan_file).is_empty(), "no NaN reaches the file");
     // Out-of-range points are rejected before anything runs.
     let e = run(
@@ -252,7 +257,7 @@ fn a_changed_setting_is_recomputed_never_served_stale() {
     let file = dir.join("sweep.csv");
     let pts = grid(&[1.0], &[0.02], &[0.98, 0.99], 100);
     let scaled = |factor: f64| {
-        move |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), String> {
+        move |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), std::io::Error> {
             Ok((vec![factor * p.reduced_volume, 0.0], ()))
         }
     };
@@ -337,8 +342,9 @@ fn a_second_writer_is_refused_while_the_first_runs() {
 #[test]
 fn failures_files_are_named_after_the_full_output_name() {
     let dir = temp_dir("names");
-    let fail =
-        |_: &SweepPoint, _: Option<f64>| -> Result<(Vec<f64>, f64), String> { Err("no".into()) };
+    let fail = |_: &SweepPoint, _: Option<f64>| -> Result<(Vec<f64>, f64), std::io::Error> {
+        Err(std::io::Error::other("no"))
+    };
     let pts = grid(&[1.0], &[0.02], &[0.98], 100);
     run(&pts, &dir.join("shared.csv"), &options(), fail, |_| {}).unwrap();
     let ok = run(
@@ -369,10 +375,12 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     let pts = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99, 0.995], 100);
     let calls = AtomicUsize::new(0);
     // Deterministic failure at v̄ = 0.995, with a message over two lines and commas.
-    let solver = |p: &SweepPoint, _warm: Option<()>| -> Result<(Vec<f64>, ()), String> {
+    let solver = |p: &SweepPoint, _warm: Option<()>| -> Result<(Vec<f64>, ()), std::io::Error> {
         calls.fetch_add(1, Ordering::SeqCst);
         if p.reduced_volume == 0.995 {
-            Err("continuation stuck, at v̄ = 0.99\nsecond line".into())
+            Err(std::io::Error::other(
+                "continuation stuck, at v̄ = 0.99\nsecond line",
+            ))
         } else {
             Ok((vec![1.0 / (1.0 - p.reduced_volume), 0.0], ()))
         }
@@ -380,6 +388,18 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     let first = run(&pts, &file, &options(), solver, |_| {}).unwrap();
     assert_eq!(first.counts(), (4, 0, 2));
     assert_eq!(calls.load(Ordering::SeqCst), 6);
+    // This run's failures keep the solver's typed error, its source chain intact.
+    for (p, o) in &first.points {
+        if let morphology::sweep::PointOutcome::Failed(f) = o {
+            assert_eq!(p.reduced_volume, 0.995);
+            let morphology::sweep::PointFailure::Solver(e) = f else {
+                panic!("{f:?}")
+            };
+            assert_eq!(e.kind(), std::io::ErrorKind::Other);
+            let source = std::error::Error::source(f).expect("the solver's error as source");
+            assert_eq!(source.to_string(), e.to_string());
+        }
+    }
     let recorded = std::fs::read_to_string(&failures).unwrap();
     let lines: Vec<&str> = recorded.lines().collect();
     assert_eq!(
@@ -417,7 +437,12 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
     assert_eq!(again.counts(), (0, 4, 2));
     assert_eq!(calls.load(Ordering::SeqCst), 6);
     for (_, o) in &again.points {
-        if let morphology::sweep::PointOutcome::Failed(m) = o {
+        if let morphology::sweep::PointOutcome::Failed(f) = o {
+            assert!(
+                matches!(f, morphology::sweep::PointFailure::Recorded { .. }),
+                "{f:?}"
+            );
+            let m = f.to_string();
             assert!(m.contains("recorded by an earlier run"), "{m}");
             assert!(m.contains("continuation stuck"), "{m}");
         }
@@ -443,7 +468,7 @@ fn failed_points_are_recorded_and_not_rerun_unless_asked() {
         sorted(&recorded)
     );
     std::fs::write(&failures, format!("{recorded}1,0.02,0.9")).unwrap();
-    let ok = |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), String> {
+    let ok = |p: &SweepPoint, _w: Option<()>| -> Result<(Vec<f64>, ()), std::io::Error> {
         Ok((vec![p.reduced_volume, 0.0], ()))
     };
     // Without retry, the torn record is ignored on reading.

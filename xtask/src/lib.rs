@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod engine;
 pub mod error;
 pub mod evolver_relax;
 pub mod figures;

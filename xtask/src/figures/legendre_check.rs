@@ -25,12 +25,15 @@ use morphology::legendre;
 use rayon::prelude::*;
 
 use super::{
-    morphology_figures::{
-        curve, find, pass, point_protocol, relax_protocol, PointSettings, SweepData, POISSON_RATIO,
-    },
+    morphology_figures::{curve, find, pass, SweepData},
     Options,
 };
-use crate::{error::XtaskError, output::Csv, report::Report};
+use crate::{
+    engine::{point_protocol, relax_protocol, PointSettings, POISSON_RATIO},
+    error::XtaskError,
+    output::Csv,
+    report::Report,
+};
 
 /// Largest relative energy change for a point relaxed again to count as the sweep's state: far below the 10⁻⁵ that
 /// separates distinct minima from different paths on one mesh (measured), far above the last-digit changes a
@@ -93,21 +96,21 @@ fn curve_points(d: &SweepData) -> Result<Vec<CurvePoint>, XtaskError> {
                 continue;
             }
             let v: Vec<f64> = c.iter().map(|r| r.point.reduced_volume).collect();
-            let e: Vec<f64> = c.iter().map(|r| r.get("energy_over_8pi_b")).collect();
+            let e: Vec<f64> = c.iter().map(|r| r.result.energy_over_8pi_b).collect();
             // Signed discretisation error of each energy: its derivative along v̄ is the error of the Legendre
             // tension when the error varies smoothly (as it does between meshes of the same construction).
             let err: Vec<f64> = c
                 .iter()
                 .map(|r| {
-                    let d = r.get("energy_over_8pi_b") - r.get("coarse_energy_over_8pi_b");
-                    d.signum() * r.get("energy_error_estimate")
+                    let d = r.result.energy_over_8pi_b - r.result.coarse_energy_over_8pi_b;
+                    d.signum() * r.result.energy_error_estimate
                 })
                 .collect();
             // ∂e/∂v̄ at fixed areas from the volume multiplier: ∂E/∂V = −ν_V and E = 8π e, ∂v̄/∂V = v̄/V with
             // V = v̄ 4π/3 (A = 4π), so ∂e/∂v̄ = −ν_V/6.
             let de_mult: Vec<f64> = c
                 .iter()
-                .map(|r| -r.get("volume_multiplier") / 6.0)
+                .map(|r| -r.result.volume_multiplier / 6.0)
                 .collect();
             let de = legendre::derivative_nonuniform(&v, &e).map_err(compute)?;
             let de_err = legendre::derivative_nonuniform(&v, &err).map_err(compute)?;
@@ -127,8 +130,8 @@ fn curve_points(d: &SweepData) -> Result<Vec<CurvePoint>, XtaskError> {
                         (0.0, v[i0], v[i0 + 1]),
                         |a, b| if b.0 > a.0 { b } else { a },
                     );
-                let multiplier = r.get("fluid_area_multiplier");
-                let coarse = r.get("coarse_fluid_area_multiplier");
+                let multiplier = r.result.fluid_area_multiplier;
+                let coarse = r.result.coarse_fluid_area_multiplier;
                 out.push(CurvePoint {
                     alpha,
                     phi,
@@ -141,7 +144,7 @@ fn curve_points(d: &SweepData) -> Result<Vec<CurvePoint>, XtaskError> {
                     coarse,
                     estimate: (multiplier - coarse).abs()
                         + 3.0 * v[i] * (de_err[i].abs() + de_trunc[i].abs()),
-                    energy: r.get("energy_over_8pi_b"),
+                    energy: r.result.energy_over_8pi_b,
                     first_law: worst,
                 });
             }
@@ -156,7 +159,7 @@ fn dphi(d: &SweepData, alpha: f64, phi: f64, v: f64) -> f64 {
         .profile
         .solid_area_fractions
         .iter()
-        .filter_map(|&q| find(&d.rows, alpha, q, v).map(|r| (q, r.get("energy_over_8pi_b"))))
+        .filter_map(|&q| find(&d.rows, alpha, q, v).map(|r| (q, r.result.energy_over_8pi_b)))
         .collect();
     let Some(i) = pts.iter().position(|x| x.0 == phi) else {
         return 0.0;
@@ -180,8 +183,8 @@ fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint,
         reduced_volume: c.v,
         facets: c.facets,
     };
-    let protocol = point_protocol(&point, c.facets, settings)?;
-    let mut r = relax_protocol(&protocol, c.facets)?;
+    let protocol = point_protocol(&point, c.facets, settings).map_err(|e| e.to_string())?;
+    let mut r = relax_protocol(&protocol, c.facets).map_err(|e| e.to_string())?;
     let t = r
         .fluid_tension_along_branch(&protocol.settings, BRANCH_STEP)
         .map_err(|e| format!("branch tension: {e}"))?;

@@ -20,7 +20,6 @@
 
 mod membrane;
 mod phase_stage;
-mod sweep_settings;
 mod sweep_stage;
 mod tension_stage;
 mod vesicle_stage;
@@ -31,9 +30,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::XtaskError;
 
+pub use crate::engine::{protocol_fingerprint, SWEEP_PROTOCOL_VERSION};
 pub use membrane::MembraneSection;
 pub use phase_stage::{PhaseOutput, PhaseSection};
-pub use sweep_settings::{protocol_fingerprint, SWEEP_PROTOCOL_VERSION};
 pub use sweep_stage::{SelectionOutput, SelectionSection, SweepOutput, SweepSection};
 pub use tension_stage::{CoolingSection, PropertiesSection, TensionSection, VesicleSection};
 pub use vesicle_stage::{DomainSection, ElasticitySection, MeshSection, VesicleOutput};

@@ -20,7 +20,7 @@
 //! ```
 //! A relative `output` is relative to the working directory (like `--mesh-out`). Each line of the file holds one
 //! point at both resolutions: `energy_over_8pi_b` (fine mesh) and `energy_error_estimate` = |E_fine − E_coarse|
-//! (see `figures::morphology_figures` for the derivation), with the solver's diagnostics. Failed points are reported
+//! (see `engine` for the derivation), with the solver's diagnostics. Failed points are reported
 //! in the JSON (`"status": "failed"` with the error), not written to `output` but recorded in `OUTPUT.failed.csv (OUTPUT being the full file name)`
 //! (`morphology::sweep::failures_path`), and not run again unless `retry_failed = true`; the selection leaves out every (φs, v̄) at
 //! which an α is missing instead of choosing among the others.
@@ -30,16 +30,14 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use morphology::{
-    sweep::{Continuation, PointOutcome, SweepOptions, SweepPoint},
+    sweep::{PointOutcome, SweepPoint},
     LineEnergyScale,
 };
 
 use super::{vesicle_stage::check_outline_fits, Ctx};
 use crate::{
+    engine::{read_rows, run_sweep, selections, sweep_options, PointSettings, POISSON_RATIO},
     error::XtaskError,
-    figures::morphology_figures::{
-        read_rows, run_sweep, selections, value_columns, PointSettings, POISSON_RATIO,
-    },
 };
 
 /// `[sweep]`.
@@ -302,13 +300,7 @@ impl SweepInputs<'_> {
             poisson_ratio: nu,
             coarse_facets: coarse,
         };
-        let options = SweepOptions {
-            value_columns: value_columns(),
-            settings: settings.columns(),
-            shard,
-            continuation: Continuation::Inflating,
-            retry_failed: false,
-        };
+        let options = sweep_options(&settings, shard, false);
         morphology::sweep::check_results_file(&s.output, &options)?;
         Ok(SweepPlan {
             points,
@@ -349,7 +341,7 @@ impl SweepInputs<'_> {
                 let (status, error) = match o {
                     PointOutcome::Done(_) => ("done", None),
                     PointOutcome::Skipped => ("skipped", None),
-                    PointOutcome::Failed(m) => ("failed", Some(m.clone())),
+                    PointOutcome::Failed(f) => ("failed", Some(f.to_string())),
                 };
                 SweepPointOutput {
                     alpha: p.alpha,
@@ -357,8 +349,8 @@ impl SweepInputs<'_> {
                     reduced_volume: p.reduced_volume,
                     facets: p.facets,
                     status,
-                    energy_over_8pi_b: row.map(|r| r.get("energy_over_8pi_b")),
-                    energy_error_estimate: row.map(|r| r.get("energy_error_estimate")),
+                    energy_over_8pi_b: row.map(|r| r.result.energy_over_8pi_b),
+                    energy_error_estimate: row.map(|r| r.result.energy_error_estimate),
                     error,
                 }
             })

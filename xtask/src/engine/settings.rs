@@ -2,9 +2,9 @@
 //! (`morphology::sweep::SweepOptions::settings`): a rerun with any of them changed computes its points again instead
 //! of serving the old rows.
 
-use crate::figures::morphology_figures::PointSettings;
+use super::point::PointSettings;
 
-/// Version of the per-point computation (`figures::morphology_figures::solve_point`: two resolutions, the outline
+/// Version of the per-point computation ([`super::solve_point`]: two resolutions, the outline
 /// scaling of the coarse mesh, the error estimate). Raise it when that code changes its values; the protocol's
 /// own defaults are covered by [`protocol_fingerprint`].
 pub const SWEEP_PROTOCOL_VERSION: f64 = 1.0;
@@ -13,9 +13,9 @@ pub const SWEEP_PROTOCOL_VERSION: f64 = 1.0;
 /// Hessian choice, mesh defaults) at the given t/R and ν, so that a change of a default changes the rows' identity.
 ///
 /// ```
-/// let a = xtask::scene::protocol_fingerprint(1e-4, 0.4);
-/// assert_eq!(a, xtask::scene::protocol_fingerprint(1e-4, 0.4));
-/// assert_ne!(a, xtask::scene::protocol_fingerprint(1e-4, 0.3));
+/// let a = xtask::engine::protocol_fingerprint(1e-4, 0.4);
+/// assert_eq!(a, xtask::engine::protocol_fingerprint(1e-4, 0.4));
+/// assert_ne!(a, xtask::engine::protocol_fingerprint(1e-4, 0.3));
 /// assert!(a < 2f64.powi(48) && a.fract() == 0.0);
 /// ```
 pub fn protocol_fingerprint(thickness_over_radius: f64, poisson_ratio: f64) -> f64 {
@@ -38,7 +38,7 @@ impl PointSettings {
     /// The settings columns: t/R, ν, the Young modulus Y = B/t² (B = R = 1, the protocol's units), the coarse
     /// mesh's target facets, the computation's version and the protocol's fingerprint. The fine mesh's target
     /// facets are a key column already.
-    pub(crate) fn columns(&self) -> Vec<(String, f64)> {
+    pub fn columns(&self) -> Vec<(String, f64)> {
         let t = self.thickness_over_radius;
         vec![
             ("thickness_over_radius".into(), t),

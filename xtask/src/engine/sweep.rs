@@ -1,0 +1,75 @@
+//! Running (or resuming) a composite-vesicle sweep with [`solve_point`] per point.
+
+use std::path::Path;
+
+use morphology::sweep::{self, Continuation, SweepOptions, SweepPoint, SweepReport};
+
+use super::{
+    point::{solve_point, PointError, PointSettings},
+    result::VALUE_COLUMNS,
+};
+use crate::error::XtaskError;
+
+/// The value columns as owned strings (for `SweepOptions`).
+pub fn value_columns() -> Vec<String> {
+    VALUE_COLUMNS.iter().map(|s| s.to_string()).collect()
+}
+
+/// The sweep options of a composite-vesicle sweep: [`VALUE_COLUMNS`], the settings columns of `settings`,
+/// continuation along increasing v̄.
+///
+/// ```
+/// let s = xtask::engine::PointSettings { thickness_over_radius: 1e-3, poisson_ratio: 0.4, coarse_facets: 200 };
+/// let o = xtask::engine::sweep_options(&s, (1, 3), false);
+/// assert_eq!((o.shard, o.value_columns.len()), ((1, 3), 25));
+/// assert_eq!(o.settings[0], ("thickness_over_radius".to_string(), 1e-3));
+/// ```
+pub fn sweep_options(
+    settings: &PointSettings,
+    shard: (usize, usize),
+    retry_failed: bool,
+) -> SweepOptions {
+    SweepOptions {
+        value_columns: value_columns(),
+        settings: settings.columns(),
+        shard,
+        continuation: Continuation::Inflating,
+        retry_failed,
+    }
+}
+
+/// Runs (or resumes) a sweep into `results`, printing a progress line (points done/total, ETA) and every failure
+/// on stderr, prefixed by `tag`.
+pub fn run_sweep(
+    tag: &str,
+    points: &[SweepPoint],
+    results: &Path,
+    settings: &PointSettings,
+    shard: (usize, usize),
+    retry_failed: bool,
+) -> Result<SweepReport<PointError>, XtaskError> {
+    let options = sweep_options(settings, shard, retry_failed);
+    let report = sweep::run(
+        points,
+        results,
+        &options,
+        |p, _warm: Option<()>| {
+            let r = solve_point(p, settings).map(|v| (v.to_row().to_vec(), ()));
+            if let Err(e) = &r {
+                eprintln!(
+                    "[{tag}] point α = {}, φs = {}, v̄ = {}, {} facets failed: {e}",
+                    p.alpha, p.solid_area_fraction, p.reduced_volume, p.facets
+                );
+            }
+            r
+        },
+        |pr| {
+            let eta = pr.eta_s.map_or("?".to_string(), |s| format!("{s:.0} s"));
+            eprintln!(
+                "[{tag}] {}/{} points, {:.0} s elapsed, ETA {eta}",
+                pr.finished, pr.to_run, pr.elapsed_s
+            );
+        },
+    )?;
+    Ok(report)
+}
