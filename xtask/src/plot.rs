@@ -421,26 +421,12 @@ impl Chart {
 
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-        let all = || self.series.iter().flat_map(|s| s.points.iter());
         let heat_edges = self
             .heatmap
             .as_ref()
             .filter(|h| !h.x.is_empty() && !h.y.is_empty())
             .map(|h| (Heatmap::edges(&h.x), Heatmap::edges(&h.y)));
-        let (x0, x1) = match &heat_edges {
-            Some((ex, _)) => (ex[0], ex[ex.len() - 1]),
-            None => bounds(all().map(|p| p.0)).unwrap_or((0.0, 1.0)),
-        };
-        let (y0, y1) = match (&heat_edges, self.y_range) {
-            (_, Some(r)) => r,
-            (Some((_, ey)), None) => (ey[0], ey[ey.len() - 1]),
-            (None, None) => bounds(
-                all()
-                    .map(|p| p.1)
-                    .chain(self.bands.iter().flat_map(|b| [b.0, b.1])),
-            )
-            .unwrap_or((0.0, 1.0)),
-        };
+        let ((x0, x1), (y0, y1)) = self.axis_ranges(heat_edges.as_ref());
         let x_range = if self.x_reversed { x1..x0 } else { x0..x1 };
         let mut chart = ChartBuilder::on(area)
             .caption(&self.title, ("sans-serif", 20))
@@ -459,42 +445,7 @@ impl Chart {
             .draw()
             .map_err(e)?;
         if let (Some(h), Some((ex, ey))) = (&self.heatmap, &heat_edges) {
-            let mut cells = Vec::new();
-            for (i, col) in h.values.iter().enumerate() {
-                for (j, v) in col.iter().enumerate() {
-                    if let Some(v) = v.filter(|v| v.is_finite()) {
-                        let c = h.color(h.band(v));
-                        cells.push(Rectangle::new(
-                            [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
-                            c.filled(),
-                        ));
-                    }
-                }
-            }
-            chart.draw_series(cells).map_err(e)?;
-            // One legend entry per band, highest first.
-            for k in (0..=h.levels.len()).rev() {
-                let label = match k {
-                    0 => format!("< {} {}", legend_number(h.levels[0]), h.unit),
-                    k if k == h.levels.len() => {
-                        format!(">= {} {}", legend_number(h.levels[k - 1]), h.unit)
-                    }
-                    k => format!(
-                        "{}-{} {}",
-                        legend_number(h.levels[k - 1]),
-                        legend_number(h.levels[k]),
-                        h.unit
-                    ),
-                };
-                let c = h.color(k);
-                chart
-                    .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-                    .map_err(e)?
-                    .label(label)
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 18, y + 6)], c.filled())
-                    });
-            }
+            draw_heatmap(&mut chart, h, ex, ey)?;
         }
         for (b0, b1, label) in &self.bands {
             let fill = RGBColor(200, 200, 200).mix(0.45);
@@ -508,63 +459,9 @@ impl Chart {
                 .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill.filled()));
         }
         for s in &self.series {
-            let color = s.color;
-            // Split at non-finite points so that gaps stay gaps.
-            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-            for &(x, y) in &s.points {
-                if x.is_finite() && y.is_finite() {
-                    runs.last_mut().expect("runs is never empty").push((x, y));
-                } else if !runs.last().expect("runs is never empty").is_empty() {
-                    runs.push(Vec::new());
-                }
-            }
-            let mut first = true;
-            for run in runs.into_iter().filter(|r| !r.is_empty()) {
-                let anno = match s.draw {
-                    Draw::Line => chart
-                        .draw_series(LineSeries::new(run, color.stroke_width(2)))
-                        .map_err(e)?,
-                    Draw::Dashed => chart
-                        .draw_series(DashedLineSeries::new(run, 8, 5, color.stroke_width(2)))
-                        .map_err(e)?,
-                    Draw::Markers => chart
-                        .draw_series(run.into_iter().map(|p| Circle::new(p, 4, color.filled())))
-                        .map_err(e)?,
-                };
-                if first && !s.label.is_empty() {
-                    let draw = s.draw;
-                    anno.label(s.label.as_str())
-                        .legend(move |(x, y)| match draw {
-                            Draw::Markers => Circle::new((x + 9, y), 4, color.filled()).into_dyn(),
-                            _ => PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                                .into_dyn(),
-                        });
-                    first = false;
-                }
-            }
+            draw_series(&mut chart, s)?;
         }
-        // The legend box: 14 px labels (about 8 px per character), an 18 px key, 20 px per entry.
-        let preferred = if self.legend_lower_right {
-            Corner::LowerRight
-        } else {
-            Corner::UpperRight
-        };
-        let corner = if self.heatmap.is_some() {
-            preferred
-        } else {
-            let (entries, chars) = self.legend_entries();
-            let (pw, ph) = chart.plotting_area().dim_in_pixel();
-            let box_w = (8.0 * chars as f64 + 45.0) / f64::from(pw.max(1));
-            let box_h = (20.0 * entries as f64 + 14.0) / f64::from(ph.max(1));
-            legend_corner(
-                &self.series,
-                (x0, x1),
-                (y0, y1),
-                self.x_reversed,
-                (box_w, box_h),
-                preferred,
-            )
-        };
+        let corner = self.legend_place(chart.plotting_area().dim_in_pixel(), (x0, x1), (y0, y1));
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -582,6 +479,148 @@ impl Chart {
             .map_err(e)?;
         Ok(())
     }
+
+    /// The x and y ranges of the plotting area: the heatmap's cell edges, the fixed `y_range`, or the data (and
+    /// the bands) with a margin.
+    fn axis_ranges(&self, heat_edges: Option<&(Vec<f64>, Vec<f64>)>) -> ((f64, f64), (f64, f64)) {
+        let all = || self.series.iter().flat_map(|s| s.points.iter());
+        let (x0, x1) = match heat_edges {
+            Some((ex, _)) => (ex[0], ex[ex.len() - 1]),
+            None => bounds(all().map(|p| p.0)).unwrap_or((0.0, 1.0)),
+        };
+        let y = match (heat_edges, self.y_range) {
+            (_, Some(r)) => r,
+            (Some((_, ey)), None) => (ey[0], ey[ey.len() - 1]),
+            (None, None) => bounds(
+                all()
+                    .map(|p| p.1)
+                    .chain(self.bands.iter().flat_map(|b| [b.0, b.1])),
+            )
+            .unwrap_or((0.0, 1.0)),
+        };
+        ((x0, x1), y)
+    }
+
+    /// Where the legend goes in a plotting area of `(pw, ph)` pixels: the preferred corner for a heatmap, else the
+    /// place whose box covers the fewest curve samples ([`legend_corner`]).
+    fn legend_place(&self, (pw, ph): (u32, u32), xs: (f64, f64), ys: (f64, f64)) -> Corner {
+        // The legend box: 14 px labels (about 8 px per character), an 18 px key, 20 px per entry.
+        let preferred = if self.legend_lower_right {
+            Corner::LowerRight
+        } else {
+            Corner::UpperRight
+        };
+        if self.heatmap.is_some() {
+            preferred
+        } else {
+            let (entries, chars) = self.legend_entries();
+            let box_w = (8.0 * chars as f64 + 45.0) / f64::from(pw.max(1));
+            let box_h = (20.0 * entries as f64 + 14.0) / f64::from(ph.max(1));
+            legend_corner(
+                &self.series,
+                xs,
+                ys,
+                self.x_reversed,
+                (box_w, box_h),
+                preferred,
+            )
+        }
+    }
+}
+
+/// The chart type of every panel: f64 × f64.
+type Panel2d<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The cells of a heatmap (cell edges `ex` × `ey`) and one legend entry per band, highest first.
+fn draw_heatmap<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Panel2d<'a, DB>,
+    h: &Heatmap,
+    ex: &[f64],
+    ey: &[f64],
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut cells = Vec::new();
+    for (i, col) in h.values.iter().enumerate() {
+        for (j, v) in col.iter().enumerate() {
+            if let Some(v) = v.filter(|v| v.is_finite()) {
+                let c = h.color(h.band(v));
+                cells.push(Rectangle::new(
+                    [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                    c.filled(),
+                ));
+            }
+        }
+    }
+    chart.draw_series(cells).map_err(e)?;
+    // One legend entry per band, highest first.
+    for k in (0..=h.levels.len()).rev() {
+        let label = match k {
+            0 => format!("< {} {}", legend_number(h.levels[0]), h.unit),
+            k if k == h.levels.len() => {
+                format!(">= {} {}", legend_number(h.levels[k - 1]), h.unit)
+            }
+            k => format!(
+                "{}-{} {}",
+                legend_number(h.levels[k - 1]),
+                legend_number(h.levels[k]),
+                h.unit
+            ),
+        };
+        let c = h.color(k);
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .map_err(e)?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], c.filled()));
+    }
+    Ok(())
+}
+
+/// One series, split at non-finite points so that gaps stay gaps; its legend entry on the first run.
+fn draw_series<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Panel2d<'a, DB>,
+    s: &Series,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let color = s.color;
+    // Split at non-finite points so that gaps stay gaps.
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(x, y) in &s.points {
+        if x.is_finite() && y.is_finite() {
+            runs.last_mut().expect("runs is never empty").push((x, y));
+        } else if !runs.last().expect("runs is never empty").is_empty() {
+            runs.push(Vec::new());
+        }
+    }
+    let mut first = true;
+    for run in runs.into_iter().filter(|r| !r.is_empty()) {
+        let anno = match s.draw {
+            Draw::Line => chart
+                .draw_series(LineSeries::new(run, color.stroke_width(2)))
+                .map_err(e)?,
+            Draw::Dashed => chart
+                .draw_series(DashedLineSeries::new(run, 8, 5, color.stroke_width(2)))
+                .map_err(e)?,
+            Draw::Markers => chart
+                .draw_series(run.into_iter().map(|p| Circle::new(p, 4, color.filled())))
+                .map_err(e)?,
+        };
+        if first && !s.label.is_empty() {
+            let draw = s.draw;
+            anno.label(s.label.as_str())
+                .legend(move |(x, y)| match draw {
+                    Draw::Markers => Circle::new((x + 9, y), 4, color.filled()).into_dyn(),
+                    _ => PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                        .into_dyn(),
+                });
+            first = false;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

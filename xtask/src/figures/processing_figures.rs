@@ -205,6 +205,31 @@ pub(super) fn fig2_shapes(
     let landscape = EnergyLandscape::new(&sweep.energy_points())
         .map_err(|e| XtaskError::Compute(format!("Figure 2 prediction: {e}")))?;
     let panels = predictions(&landscape, grids)?;
+    let (csv, tally) = prediction_table(&panels);
+    csv.write(&opts.out.join("fig2_predicted_shapes.csv"))?;
+    prediction_plots(opts, sweep, &landscape, &panels)?;
+    report.section(
+        "Figure 2, predicted: shape classes over vesicle size and φs",
+        prediction_section(&landscape, &panels, &tally),
+    );
+    Ok(())
+}
+
+/// Counts over the predicted cells, for the report.
+#[derive(Debug, Default)]
+struct Tally {
+    cells: usize,
+    above: usize,
+    within: usize,
+    non_compact: usize,
+    blank: usize,
+    sigma_lo: f64,
+    sigma_hi: f64,
+    max_reduced_tension: f64,
+}
+
+/// `fig2_predicted_shapes.csv` (one row per predicted cell) and the counts over the cells.
+fn prediction_table(panels: &[Panel]) -> (Csv, Tally) {
     let mut csv = Csv::new(&[
         "dppc_wt_percent",
         "diameter_um",
@@ -218,14 +243,15 @@ pub(super) fn fig2_shapes(
         "margin_over_8pi_b",
         "critical_line_energy_kt_per_nm",
     ]);
-    let (mut cells, mut above, mut within, mut non_compact) = (0usize, 0usize, 0usize, 0usize);
-    let blank: usize = panels
-        .iter()
-        .map(|p| p.cells.iter().flatten().filter(|c| c.is_none()).count())
-        .sum();
-    let (mut sigma_lo, mut sigma_hi) = (f64::INFINITY, 0.0f64);
-    let mut max_reduced_tension: f64 = 0.0;
-    for p in &panels {
+    let mut t = Tally {
+        blank: panels
+            .iter()
+            .map(|p| p.cells.iter().flatten().filter(|c| c.is_none()).count())
+            .sum(),
+        sigma_lo: f64::INFINITY,
+        ..Tally::default()
+    };
+    for p in panels {
         for (i, &d) in p.diameters.iter().enumerate() {
             for (j, &phi) in p.phis.iter().enumerate() {
                 let Some(x) = &p.cells[i][j] else { continue };
@@ -251,17 +277,26 @@ pub(super) fn fig2_shapes(
                     x.selection.margin_over_8pi_b.unwrap_or(0.0),
                     sigma,
                 ]);
-                cells += 1;
-                above += usize::from(x.inflation == Inflation::AboveSweep);
-                within += usize::from(x.inflation == Inflation::Within);
-                non_compact += usize::from(x.selection.preferred_alpha > COMPACT_MAX_ALPHA);
-                sigma_lo = sigma_lo.min(sigma);
-                sigma_hi = sigma_hi.max(sigma);
-                max_reduced_tension = max_reduced_tension.max(x.reduced_tension);
+                t.cells += 1;
+                t.above += usize::from(x.inflation == Inflation::AboveSweep);
+                t.within += usize::from(x.inflation == Inflation::Within);
+                t.non_compact += usize::from(x.selection.preferred_alpha > COMPACT_MAX_ALPHA);
+                t.sigma_lo = t.sigma_lo.min(sigma);
+                t.sigma_hi = t.sigma_hi.max(sigma);
+                t.max_reduced_tension = t.max_reduced_tension.max(x.reduced_tension);
             }
         }
     }
-    csv.write(&opts.out.join("fig2_predicted_shapes.csv"))?;
+    (csv, t)
+}
+
+/// `fig2_predicted_shapes` (preferred α per cell) and `fig2_critical_line_energy` (σ* per cell).
+fn prediction_plots(
+    opts: &Options,
+    sweep: &SweepData,
+    landscape: &EnergyLandscape,
+    panels: &[Panel],
+) -> Result<(), XtaskError> {
     let chart = |p: &Panel,
                  title: String,
                  value: &dyn Fn(&ShapePrediction) -> f64,
@@ -323,6 +358,11 @@ pub(super) fn fig2_shapes(
         note: format!("σ* = 0: no shape has a lower elastic energy than the compact one. {note}"),
     }
     .save(&opts.out.join("fig2_critical_line_energy"))?;
+    Ok(())
+}
+
+/// The report's text on the predicted Figure 2.
+fn prediction_section(landscape: &EnergyLandscape, panels: &[Panel], t: &Tally) -> String {
     let phis = panels.first().map_or(String::new(), |p| {
         format!(
             "{}-{}",
@@ -330,39 +370,43 @@ pub(super) fn fig2_shapes(
             p.phis.last().copied().unwrap_or(f64::NAN)
         )
     });
-    report.section(
-        "Figure 2, predicted: shape classes over vesicle size and φs",
-        format!(
-            "Each (composition, D, φs) cell of the Figure 2 tension grid with φs in the swept range ({phis}): the tension \
-             τ at the moment φs is reached maps to the reduced volume at which the compact (α = {}) curve's Legendre \
-             tension 3v̄ ∂e/∂v̄ · B/R² equals it, and the shapes are compared there by elastic + line energy (B = 25 kT, \
-             σ = 1 kT/nm, the cell's D). σ* is the line energy below which some non-compact shape would win at the \
-             same state. Nothing is fitted (`morphology::processing`; `fig2_predicted_shapes.csv`, \
-             `fig2_predicted_shapes.png`, `fig2_critical_line_energy.png`).\n\n\
-             - {cells} cells: {non_compact} predict a non-compact shape (α > {COMPACT_MAX_ALPHA}); {blank} cells have \
-             no prediction (φs not reached by 22 °C, or a shape of the sweep lacks 3 converged v̄ next to that φs).\n\
-             - {above} cells have a tension above every computed state's (the largest computed τR²/B is of order \
-             {max_tau:.0}, while the largest cell's is {max_reduced_tension:.2e}): the cooling keeps the vesicles \
-             taut, far closer to v̄ = 1 than a minimisation reaches, so these cells use the most inflated computed \
-             state and understate the elastic drive to petal; {within} cells fall inside the computed range.\n\
-             - σ* over the map: {sigma_lo:.2e}-{sigma_hi:.2e} kT/nm, against σ = 1 kT/nm: {factor}.\n\n\
-             {}",
-            landscape.alphas()[0],
-            statements(&panels),
-            max_tau = largest_computed_tension(&landscape),
-            factor = if sigma_hi >= 1.0 {
-                "in some cells petals would win at the paper's line energy".to_string()
-            } else if sigma_hi > 0.0 {
-                format!(
-                    "the line energy outweighs the elastic gain of petals by at least a factor {:.0} on this landscape",
-                    1.0 / sigma_hi
-                )
-            } else {
-                "no shape has a lower elastic energy than the compact one anywhere".to_string()
-            },
-        ),
-    );
-    Ok(())
+    format!(
+        "Each (composition, D, φs) cell of the Figure 2 tension grid with φs in the swept range ({phis}): the tension \
+         τ at the moment φs is reached maps to the reduced volume at which the compact (α = {}) curve's Legendre \
+         tension 3v̄ ∂e/∂v̄ · B/R² equals it, and the shapes are compared there by elastic + line energy (B = 25 kT, \
+         σ = 1 kT/nm, the cell's D). σ* is the line energy below which some non-compact shape would win at the \
+         same state. Nothing is fitted (`morphology::processing`; `fig2_predicted_shapes.csv`, \
+         `fig2_predicted_shapes.png`, `fig2_critical_line_energy.png`).\n\n\
+         - {cells} cells: {non_compact} predict a non-compact shape (α > {COMPACT_MAX_ALPHA}); {blank} cells have \
+         no prediction (φs not reached by 22 °C, or a shape of the sweep lacks 3 converged v̄ next to that φs).\n\
+         - {above} cells have a tension above every computed state's (the largest computed τR²/B is of order \
+         {max_tau:.0}, while the largest cell's is {max_reduced_tension:.2e}): the cooling keeps the vesicles \
+         taut, far closer to v̄ = 1 than a minimisation reaches, so these cells use the most inflated computed \
+         state and understate the elastic drive to petal; {within} cells fall inside the computed range.\n\
+         - σ* over the map: {sigma_lo:.2e}-{sigma_hi:.2e} kT/nm, against σ = 1 kT/nm: {factor}.\n\n\
+         {}",
+        landscape.alphas()[0],
+        statements(panels),
+        cells = t.cells,
+        non_compact = t.non_compact,
+        blank = t.blank,
+        above = t.above,
+        within = t.within,
+        max_reduced_tension = t.max_reduced_tension,
+        sigma_lo = t.sigma_lo,
+        sigma_hi = t.sigma_hi,
+        max_tau = largest_computed_tension(landscape),
+        factor = if t.sigma_hi >= 1.0 {
+            "in some cells petals would win at the paper's line energy".to_string()
+        } else if t.sigma_hi > 0.0 {
+            format!(
+                "the line energy outweighs the elastic gain of petals by at least a factor {:.0} on this landscape",
+                1.0 / t.sigma_hi
+            )
+        } else {
+            "no shape has a lower elastic energy than the compact one anywhere".to_string()
+        },
+    )
 }
 
 /// The largest Legendre tension τR²/B on any compact (smallest-α) curve of the landscape.

@@ -2,6 +2,7 @@
 
 use phase::Membrane;
 use plotters::style::RGBColor;
+use tension::products::Figure5Curve;
 
 use crate::{
     error::XtaskError,
@@ -15,7 +16,7 @@ use super::{Options, COMPOSITIONS_WT};
 /// Figure 5: tension histories for D = 10/30/50 µm, three compositions and the thermal-only curve, with the lysis
 /// band; and the tension anchors of the paper (eqs 6, 7, 9 and the Figure 5 statements).
 pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError> {
-    use tension::products::{figure_5, FIGURE5_DIAMETERS_UM};
+    use tension::products::figure_5;
     let compute = |e: tension::TensionError| XtaskError::Compute(format!("Figure 5: {e}"));
     let solver = tension::SolverOptions {
         output_points: 361,
@@ -43,6 +44,15 @@ pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError
         }
     }
     csv.write(&opts.out.join("fig5_tension.csv"))?;
+    fig5_plot(opts, &curves)?;
+    fig5_anchors(&curves, report)?;
+    report.section("Figure 5 statements", fig5_statements(&curves));
+    Ok(())
+}
+
+/// The Figure 5 panels: tension against temperature per diameter, one curve per composition.
+fn fig5_plot(opts: &Options, curves: &[Figure5Curve]) -> Result<(), XtaskError> {
+    use tension::products::FIGURE5_DIAMETERS_UM;
     let mut panels = Vec::new();
     for &d in &FIGURE5_DIAMETERS_UM {
         let mut chart = Chart {
@@ -79,8 +89,12 @@ pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError
             .into(),
     }
     .save(&opts.out.join("fig5_tension"))?;
+    Ok(())
+}
 
-    // Anchors.
+/// The eq 6, 7 and 9 anchors of the Figure 5 curves against the paper's numbers.
+fn fig5_anchors(curves: &[Figure5Curve], report: &mut Report) -> Result<(), XtaskError> {
+    let compute = |e: tension::TensionError| XtaskError::Compute(format!("Figure 5: {e}"));
     let props = tension::PhysicalProperties::default();
     let k = |d: f64| tension::relaxation_rate_per_s(&props, d).map_err(compute);
     for (d, paper) in [(10.0, 0.0116), (30.0, 0.0013), (50.0, 0.00046)] {
@@ -136,7 +150,12 @@ pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError
             ),
         );
     }
-    // Figure 5 statements, checked on the computed curves.
+    Ok(())
+}
+
+/// The Figure 5 statements, checked on the computed curves (a Markdown table).
+fn fig5_statements(curves: &[Figure5Curve]) -> String {
+    use tension::products::FIGURE5_DIAMETERS_UM;
     let at = |d: f64, w: f64| {
         curves
             .iter()
@@ -202,8 +221,7 @@ pub(super) fn fig5(opts: &Options, report: &mut Report) -> Result<(), XtaskError
         "| 70 wt% rises sharply on entry (rise in the first K below entry > 3× that of 30 wt%, D = 30 µm) | {} |\n",
         yes(sharp)
     ));
-    report.section("Figure 5 statements", facts);
-    Ok(())
+    facts
 }
 
 /// τ over (vesicle diameter, φs) at the moment each φs is reached during the paper's cooling, for the three

@@ -235,141 +235,25 @@ impl VesicleInputs<'_> {
 
     /// Runs the minimisation of a validated plan ([`Self::validate`]).
     pub(crate) fn run(&self, ctx: &Ctx, plan: &VesiclePlan) -> Result<VesicleOutput, XtaskError> {
-        let VesiclePlan {
-            phi,
-            alpha,
-            v,
-            facets,
-            ref refinements,
-            t,
-            nu,
-            ref mesh_out,
-        } = *plan;
         let start = Instant::now();
-        let compute =
-            |e: minimize::MinimizeError| XtaskError::Compute(format!("vesicle minimisation: {e}"));
-        let mut levels = Vec::new();
-        let (surface, x, report, outcome, iterations, exact_fallback, setup) = if phi == 0.0 {
-            let (surface, problem, outcome) = relax_fluid(facets, v).map_err(compute)?;
-            let report = problem.report(&outcome.state.x).map_err(compute)?;
-            let it = outcome.iterations;
-            let setup = crate::mesh_out::ElasticSetup {
-                reference: surface.positions().to_vec(),
-                parameters: elastic::Parameters::default(),
-            };
-            (
-                surface,
-                outcome.state.x.clone(),
-                report,
-                outcome,
-                it,
-                None,
-                setup,
-            )
+        let (relaxed, levels) = if plan.phi == 0.0 {
+            (relaxed_fluid(plan)?, Vec::new())
         } else {
-            let spec = mesh::CompositeSpec::new(alpha, phi, facets);
-            let h0 = spec
-                .resolved_outline_edge()
-                .map_err(|e| XtaskError::Compute(format!("vesicle mesh: {e}")))?;
-            // A refined level starts from the relaxed state of the level before (mesh
-            // continuation: the same branch of minima on every level, and no far-from-equilibrium
-            // first stage on the finest meshes).
-            let relax = |spec: mesh::CompositeSpec,
-                         coarse: Option<&minimize::Relaxation>,
-                         label: &str| {
-                let t0 = Instant::now();
-                let protocol = Protocol::new(spec, t, nu, v);
-                let mut throttle = IterationThrottle::default();
-                let mut observer = |p: Progress| {
-                    match p {
-                    Progress::Stage(s) => eprintln!(
-                        "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
-                        s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
-                    ),
-                    Progress::Setup(what) => {
-                        eprintln!("[vesicle{label}] {what} ({:.1} s)", t0.elapsed().as_secs_f64())
-                    }
-                    Progress::Iteration(stage, r) => throttle.report(&format!("{label} {stage:?}"), r),
-                }
-                };
-                let r = match coarse {
-                    Some(c) => minimize::relax_composite_from(&protocol, c, &mut observer),
-                    None => relax_composite(&protocol, &mut observer),
-                }
-                .map_err(|e| XtaskError::Compute(format!("vesicle minimisation{label}: {e}")))?;
-                if let Some(why) = &r.exact_fallback {
-                    eprintln!(
-                        "[vesicle{label}] ran again with the exact volume-stage Hessian after: {why}"
-                    );
-                }
-                if let Some(why) = &r.continuation_fallback {
-                    eprintln!(
-                        "[vesicle{label}] relaxed from its own start after the continuation from the coarser level failed: {why}"
-                    );
-                }
-                Ok::<_, XtaskError>((r, t0.elapsed().as_secs_f64()))
-            };
-            let level = |r: &minimize::Relaxation, s: f64, seconds: f64| MeshLevel {
-                refinement: s,
-                outline_edge: h0 / s,
-                facets: r.mesh.surface.n_facets(),
-                energy_over_8pi_b: r.report.energy_over_8pi_b,
-                lowest_eigenvalue: r.full_space_lowest_eigenvalue,
-                seconds,
-            };
-            let (r, seconds) = relax(spec.clone(), None, "")?;
-            if !refinements.is_empty() {
-                levels.push(level(&r, 1.0, seconds));
-            }
-            let mut last: Option<minimize::Relaxation> = None;
-            for &s in refinements {
-                let fine = spec
-                    .uniformly_refined(s)
-                    .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
-                let coarse = last.as_ref().unwrap_or(&r);
-                let (rf, seconds) = relax(fine, Some(coarse), &format!(" (refined mesh s = {s})"))?;
-                levels.push(level(&rf, s, seconds));
-                last = Some(rf);
-            }
-            drop(last);
-            let x = r.outcome.state.x.clone();
-            let fallback = r.exact_fallback.clone();
-            let setup = crate::mesh_out::ElasticSetup {
-                reference: r.mesh.reference_positions.clone(),
-                parameters: elastic::Parameters {
-                    young_modulus: r.young_modulus,
-                    poisson_ratio: nu,
-                    ..elastic::Parameters::default()
-                },
-            };
-            (
-                r.mesh.surface.clone(),
-                x,
-                r.report,
-                r.outcome,
-                r.iterations,
-                fallback,
-                setup,
-            )
+            relaxed_composite(ctx, plan)?
         };
-        let mesh_convergence = if levels.is_empty() {
-            None
-        } else {
-            let h: Vec<f64> = levels.iter().map(|l| l.outline_edge).collect();
-            let e: Vec<f64> = levels.iter().map(|l| l.energy_over_8pi_b).collect();
-            let r = minimize::richardson(&h, &e).map_err(compute)?;
-            Some(MeshConvergenceOutput {
-                levels,
-                observed_order: r.observed_order,
-                order: r.order,
-                extrapolated_energy_over_8pi_b: r.extrapolated,
-                energy_error_estimate: r.error_estimate,
-            })
-        };
-        if let Some(p) = mesh_out {
-            crate::mesh_out::write(p, &surface, &x, &setup)?;
+        let mesh_convergence = mesh_convergence(levels)?;
+        if let Some(p) = &plan.mesh_out {
+            crate::mesh_out::write(p, &relaxed.surface, &relaxed.x, &relaxed.setup)?;
             eprintln!("[vesicle] wrote the relaxed mesh to {}", p.display());
         }
+        let Relaxed {
+            surface,
+            report,
+            outcome,
+            iterations,
+            exact_fallback,
+            ..
+        } = relaxed;
         let VesicleReport {
             energy_over_8pi_b,
             bending_fluid_over_8pi_b,
@@ -397,6 +281,154 @@ impl VesicleInputs<'_> {
             mesh_convergence,
         })
     }
+}
+
+/// The relaxed vesicle of a scene: the mesh, its state and the solver's account.
+struct Relaxed {
+    surface: mesh::Surface,
+    x: Vec<f64>,
+    report: VesicleReport,
+    outcome: minimize::Outcome,
+    iterations: usize,
+    exact_fallback: Option<String>,
+    setup: crate::mesh_out::ElasticSetup,
+}
+
+fn compute_err(e: minimize::MinimizeError) -> XtaskError {
+    XtaskError::Compute(format!("vesicle minimisation: {e}"))
+}
+
+/// The fluid vesicle of a plan with φs = 0 ([`relax_fluid`]).
+fn relaxed_fluid(plan: &VesiclePlan) -> Result<Relaxed, XtaskError> {
+    let (surface, problem, outcome) = relax_fluid(plan.facets, plan.v).map_err(compute_err)?;
+    let report = problem.report(&outcome.state.x).map_err(compute_err)?;
+    let setup = crate::mesh_out::ElasticSetup {
+        reference: surface.positions().to_vec(),
+        parameters: elastic::Parameters::default(),
+    };
+    Ok(Relaxed {
+        x: outcome.state.x.clone(),
+        iterations: outcome.iterations,
+        surface,
+        report,
+        outcome,
+        exact_fallback: None,
+        setup,
+    })
+}
+
+/// The composite vesicle of a plan on its mesh, then on each refined mesh of `mesh.refinements`; a refined level
+/// starts from the relaxed state of the level before (mesh continuation: the same branch of minima on every level,
+/// and no far-from-equilibrium first stage on the finest meshes). Returns the base level's relaxation and the
+/// levels (none without refinements).
+fn relaxed_composite(
+    ctx: &Ctx,
+    plan: &VesiclePlan,
+) -> Result<(Relaxed, Vec<MeshLevel>), XtaskError> {
+    let spec = mesh::CompositeSpec::new(plan.alpha, plan.phi, plan.facets);
+    let h0 = spec
+        .resolved_outline_edge()
+        .map_err(|e| XtaskError::Compute(format!("vesicle mesh: {e}")))?;
+    let level = |r: &minimize::Relaxation, s: f64, seconds: f64| MeshLevel {
+        refinement: s,
+        outline_edge: h0 / s,
+        facets: r.mesh.surface.n_facets(),
+        energy_over_8pi_b: r.report.energy_over_8pi_b,
+        lowest_eigenvalue: r.full_space_lowest_eigenvalue,
+        seconds,
+    };
+    let mut levels = Vec::new();
+    let (r, seconds) = relax_level(plan, spec.clone(), None, "")?;
+    if !plan.refinements.is_empty() {
+        levels.push(level(&r, 1.0, seconds));
+    }
+    let mut last: Option<minimize::Relaxation> = None;
+    for &s in &plan.refinements {
+        let fine = spec
+            .uniformly_refined(s)
+            .map_err(|e| ctx.invalid("mesh.refinements", s, e.to_string()))?;
+        let coarse = last.as_ref().unwrap_or(&r);
+        let label = format!(" (refined mesh s = {s})");
+        let (rf, seconds) = relax_level(plan, fine, Some(coarse), &label)?;
+        levels.push(level(&rf, s, seconds));
+        last = Some(rf);
+    }
+    drop(last);
+    let setup = crate::mesh_out::ElasticSetup {
+        reference: r.mesh.reference_positions.clone(),
+        parameters: elastic::Parameters {
+            young_modulus: r.young_modulus,
+            poisson_ratio: plan.nu,
+            ..elastic::Parameters::default()
+        },
+    };
+    let relaxed = Relaxed {
+        surface: r.mesh.surface.clone(),
+        x: r.outcome.state.x.clone(),
+        exact_fallback: r.exact_fallback.clone(),
+        report: r.report,
+        iterations: r.iterations,
+        outcome: r.outcome,
+        setup,
+    };
+    Ok((relaxed, levels))
+}
+
+/// One composite relaxation of a plan on the mesh of `spec` (from `coarse`'s relaxed state if given), with its
+/// progress on stderr; returns it with its wall time in seconds.
+fn relax_level(
+    plan: &VesiclePlan,
+    spec: mesh::CompositeSpec,
+    coarse: Option<&minimize::Relaxation>,
+    label: &str,
+) -> Result<(minimize::Relaxation, f64), XtaskError> {
+    let t0 = Instant::now();
+    let protocol = Protocol::new(spec, plan.t, plan.nu, plan.v);
+    let mut throttle = IterationThrottle::default();
+    let mut observer = |p: Progress| match p {
+        Progress::Stage(s) => eprintln!(
+            "[vesicle{label}] {:?}: converged {} in {} iterations, {:.1} s, E/8πB = {:.6}",
+            s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
+        ),
+        Progress::Setup(what) => {
+            eprintln!(
+                "[vesicle{label}] {what} ({:.1} s)",
+                t0.elapsed().as_secs_f64()
+            )
+        }
+        Progress::Iteration(stage, r) => throttle.report(&format!("{label} {stage:?}"), r),
+    };
+    let r = match coarse {
+        Some(c) => minimize::relax_composite_from(&protocol, c, &mut observer),
+        None => relax_composite(&protocol, &mut observer),
+    }
+    .map_err(|e| XtaskError::Compute(format!("vesicle minimisation{label}: {e}")))?;
+    if let Some(why) = &r.exact_fallback {
+        eprintln!("[vesicle{label}] ran again with the exact volume-stage Hessian after: {why}");
+    }
+    if let Some(why) = &r.continuation_fallback {
+        eprintln!(
+            "[vesicle{label}] relaxed from its own start after the continuation from the coarser level failed: {why}"
+        );
+    }
+    Ok((r, t0.elapsed().as_secs_f64()))
+}
+
+/// The Richardson estimate over the mesh levels (eq of `minimize::richardson`), none without levels.
+fn mesh_convergence(levels: Vec<MeshLevel>) -> Result<Option<MeshConvergenceOutput>, XtaskError> {
+    if levels.is_empty() {
+        return Ok(None);
+    }
+    let h: Vec<f64> = levels.iter().map(|l| l.outline_edge).collect();
+    let e: Vec<f64> = levels.iter().map(|l| l.energy_over_8pi_b).collect();
+    let r = minimize::richardson(&h, &e).map_err(compute_err)?;
+    Ok(Some(MeshConvergenceOutput {
+        levels,
+        observed_order: r.observed_order,
+        order: r.order,
+        extrapolated_energy_over_8pi_b: r.extrapolated,
+        energy_error_estimate: r.error_estimate,
+    }))
 }
 
 /// A fluid vesicle on a geodesic sphere, stretched into an ellipsoid below the target v̄ and relaxed with normal-only
