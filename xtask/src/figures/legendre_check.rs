@@ -29,7 +29,7 @@ use super::{
     Options,
 };
 use crate::{
-    engine::{point_protocol, relax_protocol, PointSettings, POISSON_RATIO},
+    engine::{point_protocol, relax_protocol, PointError, PointSettings, POISSON_RATIO},
     error::XtaskError,
     output::Csv,
     report::Report,
@@ -174,8 +174,19 @@ fn dphi(d: &SweepData, alpha: f64, phi: f64, v: f64) -> f64 {
     }
 }
 
+/// Why a point could not be relaxed again or its branch tension not taken.
+#[derive(Debug, thiserror::Error)]
+enum BranchError {
+    /// The relaxation of the point failed.
+    #[error(transparent)]
+    Point(#[from] PointError),
+    /// The tension along the branch failed.
+    #[error("branch tension: {0}")]
+    Tension(#[source] minimize::MinimizeError),
+}
+
 /// Relaxes the point again with the sweep's settings and takes its tension along its branch.
-fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint, String> {
+fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint, BranchError> {
     let start = Instant::now();
     let point = morphology::sweep::SweepPoint {
         alpha: c.alpha,
@@ -183,11 +194,11 @@ fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint,
         reduced_volume: c.v,
         facets: c.facets,
     };
-    let protocol = point_protocol(&point, c.facets, settings).map_err(|e| e.to_string())?;
-    let mut r = relax_protocol(&protocol, c.facets).map_err(|e| e.to_string())?;
+    let protocol = point_protocol(&point, c.facets, settings)?;
+    let mut r = relax_protocol(&protocol, c.facets)?;
     let t = r
         .fluid_tension_along_branch(&protocol.settings, BRANCH_STEP)
-        .map_err(|e| format!("branch tension: {e}"))?;
+        .map_err(BranchError::Tension)?;
     Ok(BranchPoint {
         energy_change: (r.report.energy_over_8pi_b - c.energy).abs() / c.energy.abs(),
         tension: t.tension,
@@ -319,7 +330,7 @@ fn branch_section(
         "[fig3] Legendre check: {} point(s) relaxed again for the tension along their branch",
         chosen.len()
     );
-    let results: Vec<Result<BranchPoint, String>> = chosen
+    let results: Vec<Result<BranchPoint, BranchError>> = chosen
         .par_iter()
         .map(|c| branch_point(c, &settings))
         .collect();
