@@ -1,5 +1,5 @@
-//! A sweep killed with SIGKILL in the middle and restarted finishes with every point present exactly once
-//! (issue: morphology, acceptance "killed and restarted").
+//! A sweep killed with SIGKILL in the middle and restarted finishes with every point present exactly once; the
+//! results and failures files, their locks, shards and settings columns.
 
 use std::{
     collections::HashMap,
