@@ -15,8 +15,8 @@ use morphology::{
 };
 
 use crate::{
+    engine::{value_columns, PointSettings, POISSON_RATIO},
     error::XtaskError,
-    figures::morphology_figures::{value_columns, PointSettings, POISSON_RATIO},
 };
 
 /// The rule a shard's text must follow, as the error messages state it.

@@ -500,13 +500,13 @@ fn relax_job(
         reduced_volume: v0,
         facets: plan.facets,
     };
-    let settings = crate::figures::morphology_figures::PointSettings {
+    let settings = crate::engine::PointSettings {
         thickness_over_radius: plan.thickness_over_radius * v0.cbrt(),
         poisson_ratio: plan.poisson_ratio,
         coarse_facets: plan.coarse_facets,
     };
-    let volume = crate::figures::morphology_figures::point_protocol(&point, job.facets, &settings)
-        .map_err(XtaskError::Compute)?;
+    let volume = crate::engine::point_protocol(&point, job.facets, &settings)
+        .map_err(|e| XtaskError::Compute(e.to_string()))?;
     let mut protocol = TensionProtocol::new(volume, reduced_tension * v0.powf(-2.0 / 3.0));
     protocol.step_settings.par = minimize::Par::Seq;
     relax_tension(&protocol, &mut |_| {}).map_err(|e| {
@@ -612,11 +612,10 @@ fn shape(
         fine.mesh.surface.n_facets() as f64,
         coarse.mesh.surface.n_facets() as f64,
     );
-    let error = two_level_error(gf, gc, nf / nc).ok_or_else(|| {
-        XtaskError::Compute(format!(
-            "α = {alpha}: the fine mesh ({nf} facets) is not finer than the coarse one ({nc})"
-        ))
-    })?;
+    // The sweeps' two-level rule (error |g_f − g_c| · max(1, 1/(r − 1)), r the facet ratio).
+    let error = minimize::richardson_two_level(gc, gf, nf / nc)
+        .map_err(|e| XtaskError::Compute(format!("α = {alpha}: {e}")))?
+        .error_estimate;
     let line = morphology::line_energy::line_energy_over_8pi_b(alpha, phi, &plan.scale)
         .map_err(|e| XtaskError::Compute(e.to_string()))?;
     Ok(ShapeAtTension {
@@ -644,11 +643,6 @@ fn shape_label(alpha: f64) -> &'static str {
         SixArmedStar => "star",
         PetaledFlower => "flower",
     }
-}
-
-/// The sweeps' two-level error bound |g_f − g_c| · max(1, 1/(r − 1)) for a facet ratio r > 1.
-fn two_level_error(fine: f64, coarse: f64, ratio: f64) -> Option<f64> {
-    (ratio > 1.0).then(|| (fine - coarse).abs() * (1.0 / (ratio - 1.0)).max(1.0))
 }
 
 impl PredictionOutput {
