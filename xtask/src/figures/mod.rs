@@ -5,6 +5,7 @@ mod mesh_figures;
 pub(crate) mod morphology_figures;
 mod phase_figures;
 mod processing_figures;
+mod processing_tension;
 mod tension_figures;
 
 use std::{path::PathBuf, time::Instant};
@@ -196,6 +197,7 @@ pub fn reproduce(opts: &Options) -> Result<(), XtaskError> {
                 None => tension_figures::figure_2_grids()?,
             };
             processing_figures::fig2_shapes(opts, &sweep, &grids, &mut report)?;
+            processing_tension::fig2_at_tension(opts, &sweep, &grids, &mut report)?;
             report.timing("fig2-shapes: predicted shapes", t.elapsed().as_secs_f64());
         }
     }

@@ -23,19 +23,35 @@ use super::{
 /// Largest α still "compact" (main text: up to 1.15 compact/hexagon).
 const COMPACT_MAX_ALPHA: f64 = 1.15;
 
-/// The predictions of one composition: `cells[i][j]` at diameter i and φs level j of `phis`.
-struct Panel {
-    wt: f64,
-    diameters: Vec<f64>,
-    phis: Vec<f64>,
-    cells: Vec<Vec<Option<ShapePrediction>>>,
+/// A cell's prediction: the preferred α, whichever way it was decided.
+pub(super) trait Preferred {
+    /// The α of the lowest total energy.
+    fn preferred_alpha(&self) -> f64;
 }
 
-impl Panel {
+impl Preferred for ShapePrediction {
+    fn preferred_alpha(&self) -> f64 {
+        self.selection.preferred_alpha
+    }
+}
+
+impl Preferred for morphology::fixed_tension::TensionPrediction {
+    fn preferred_alpha(&self) -> f64 {
+        self.selection.preferred_alpha
+    }
+}
+
+/// The predictions of one composition: `cells[i][j]` at diameter i and φs level j of `phis` (`None`: no prediction).
+pub(super) struct Panel<C = ShapePrediction> {
+    pub(super) wt: f64,
+    pub(super) diameters: Vec<f64>,
+    pub(super) phis: Vec<f64>,
+    pub(super) cells: Vec<Vec<Option<C>>>,
+}
+
+impl<C: Preferred> Panel<C> {
     fn alpha(&self, i: usize, j: usize) -> Option<f64> {
-        self.cells[i][j]
-            .as_ref()
-            .map(|p| p.selection.preferred_alpha)
+        self.cells[i][j].as_ref().map(|p| p.preferred_alpha())
     }
 
     fn column(&self, d: f64) -> Option<usize> {
@@ -118,8 +134,9 @@ fn verdict(ok: bool) -> &'static str {
     }
 }
 
-/// The paper's experimental statements (abstract, Figures 1-2) against the predicted map.
-fn statements(panels: &[Panel]) -> String {
+/// The paper's experimental statements (abstract, Figures 1-2) against the predicted map (cells without a prediction
+/// take no part).
+pub(super) fn statements<C: Preferred>(panels: &[Panel<C>]) -> String {
     let mut s =
         String::from("| the paper (experiments) | ours (predicted) | verdict |\n|---|---|---|\n");
     let fmt_alphas = |v: &[f64]| {
@@ -290,6 +307,34 @@ fn prediction_table(panels: &[Panel]) -> (Csv, Tally) {
     (csv, t)
 }
 
+/// One composition's heatmap over (D, φs) of `value` of each predicted cell (blank where there is none).
+pub(super) fn chart<C>(
+    p: &Panel<C>,
+    title: String,
+    value: &dyn Fn(&C) -> f64,
+    levels: Vec<f64>,
+    unit: &str,
+) -> Chart {
+    Chart {
+        title,
+        x_label: "vesicle diameter (µm)".into(),
+        y_label: "solid area fraction φs".into(),
+        heatmap: Some(Heatmap {
+            x: p.diameters.clone(),
+            y: p.phis.clone(),
+            values: p
+                .cells
+                .iter()
+                .map(|col| col.iter().map(|c| c.as_ref().map(value)).collect())
+                .collect(),
+            levels,
+            unit: unit.into(),
+        }),
+        legend_lower_right: true,
+        ..Default::default()
+    }
+}
+
 /// `fig2_predicted_shapes` (preferred α per cell) and `fig2_critical_line_energy` (σ* per cell).
 fn prediction_plots(
     opts: &Options,
@@ -297,30 +342,6 @@ fn prediction_plots(
     landscape: &EnergyLandscape,
     panels: &[Panel],
 ) -> Result<(), XtaskError> {
-    let chart = |p: &Panel,
-                 title: String,
-                 value: &dyn Fn(&ShapePrediction) -> f64,
-                 levels: Vec<f64>,
-                 unit: &str| {
-        Chart {
-            title,
-            x_label: "vesicle diameter (µm)".into(),
-            y_label: "solid area fraction φs".into(),
-            heatmap: Some(Heatmap {
-                x: p.diameters.clone(),
-                y: p.phis.clone(),
-                values: p
-                    .cells
-                    .iter()
-                    .map(|col| col.iter().map(|c| c.as_ref().map(value)).collect())
-                    .collect(),
-                levels,
-                unit: unit.into(),
-            }),
-            legend_lower_right: true,
-            ..Default::default()
-        }
-    };
     let note = format!(
         "τ of Figure 2 (lower) → reduced volume on the α = {} curve; B = 25 kT, σ = 1 kT/nm. {}",
         landscape.alphas()[0],
