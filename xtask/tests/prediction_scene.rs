@@ -59,7 +59,7 @@ fn bad_prediction_input_names_the_key_and_the_range() {
             &format!("{TENSION}solid_area_fractions = []\n"),
             &["prediction.solid_area_fractions", "at least one"],
         ),
-        (&format!("{TENSION}"), &["prediction.solid_area_fractions", "missing"]),
+        (TENSION, &["prediction.solid_area_fractions", "missing"]),
         (
             &format!("{TENSION}temperatures_c = [25.0]\n"),
             &["prediction.temperatures_c", "cooling program"],
