@@ -25,6 +25,7 @@ pub struct EnergyPoint {
 
 /// The selection at one (φs, v̄).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Selection {
     /// Solid area fraction φs.
     pub solid_area_fraction: f64,

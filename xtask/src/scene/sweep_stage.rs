@@ -114,30 +114,8 @@ pub struct SweepOutput {
     pub points: Vec<SweepPointOutput>,
 }
 
-/// One (φs, v̄) of the `"selection"` JSON output.
-#[derive(Debug, Clone, Serialize)]
-pub struct SelectionOutput {
-    /// φs.
-    pub solid_area_fraction: f64,
-    /// v̄.
-    pub reduced_volume: f64,
-    /// The α of lowest total energy (E_elastic + σP)/(8πB) among the grid.
-    pub preferred_alpha: f64,
-    /// Its total energy, in 8πB.
-    pub total_energy_over_8pi_b: f64,
-    /// The next best α.
-    pub runner_up_alpha: Option<f64>,
-    /// Total-energy gap to the runner-up, in 8πB.
-    pub margin_over_8pi_b: Option<f64>,
-    /// Whether the gap exceeds the combined error of the two energies.
-    pub distinguishable: bool,
-    /// Continuous optimum α* (spline over α; needs three α).
-    pub continuous_alpha: Option<f64>,
-    /// Lower end of the α* uncertainty interval.
-    pub continuous_alpha_low: Option<f64>,
-    /// Upper end of the α* uncertainty interval.
-    pub continuous_alpha_high: Option<f64>,
-}
+/// One (φs, v̄) of the `"selection"` JSON output: the library's own result (`morphology`'s `serde` feature).
+pub type SelectionOutput = morphology::selection::Selection;
 
 pub(crate) struct SweepInputs<'a> {
     pub sweep: &'a SweepSection,
@@ -349,24 +327,7 @@ impl SweepInputs<'_> {
             })
             .collect();
         let selection = match scale {
-            Some(scale) => Some(
-                selections(&rows, &s.alphas, &scale)?
-                    .0
-                    .into_iter()
-                    .map(|x| SelectionOutput {
-                        solid_area_fraction: x.solid_area_fraction,
-                        reduced_volume: x.reduced_volume,
-                        preferred_alpha: x.preferred_alpha,
-                        total_energy_over_8pi_b: x.total_energy_over_8pi_b,
-                        runner_up_alpha: x.runner_up_alpha,
-                        margin_over_8pi_b: x.margin_over_8pi_b,
-                        distinguishable: x.distinguishable,
-                        continuous_alpha: x.continuous_alpha,
-                        continuous_alpha_low: x.continuous_alpha_range.map(|r| r.0),
-                        continuous_alpha_high: x.continuous_alpha_range.map(|r| r.1),
-                    })
-                    .collect(),
-            ),
+            Some(scale) => Some(selections(&rows, &s.alphas, &scale)?.0),
             None => None,
         };
         Ok((
