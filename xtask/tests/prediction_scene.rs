@@ -192,3 +192,92 @@ fn free_energy_is_consistent_and_independent_of_the_start_state() {
     }
     assert!(a["preferred_alpha"].is_number() && a["distinguishable"].is_boolean());
 }
+
+const VESICLE: &str =
+    "[domain]\nalpha = 1.0\nsolid_area_fraction = 0.08\n[mesh]\nfacets = 500\n[elasticity]\nthickness_over_radius = 1e-2\n";
+
+fn vesicle_json(name: &str, text: &str) -> serde_json::Value {
+    let out = run_text(name, text);
+    assert_success(&out);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    json["vesicle"].clone()
+}
+
+#[test]
+fn a_vesicle_scene_holds_exactly_one_of_volume_and_tension() {
+    let cases: &[(String, &[&str])] = &[
+        (
+            format!("{VESICLE}[vesicle]\nreduced_volume = 0.99\nreduced_tension = 100.0\n"),
+            &["vesicle.reduced_tension", "exactly one"],
+        ),
+        (
+            format!("{VESICLE}[vesicle]\ntension_mn_per_m = 0.1\n"),
+            &["vesicle.diameter_um", "missing"],
+        ),
+        (
+            format!("{VESICLE}bending_kt = 20.0\n[vesicle]\nreduced_volume = 0.99\n"),
+            &["elasticity.bending_kt", "remove it"],
+        ),
+        (
+            format!("{VESICLE}[vesicle]\nreduced_tension = -1.0\n"),
+            &["vesicle.reduced_tension", "[0, 100000000]"],
+        ),
+        (
+            "[domain]\nsolid_area_fraction = 0.0\n[vesicle]\nreduced_tension = 10.0\n".to_string(),
+            &["domain.solid_area_fraction", "composite"],
+        ),
+        (
+            format!(
+                "{}refinements = [2.0]\n[vesicle]\nreduced_tension = 10.0\n",
+                VESICLE.replace("[elasticity]\nthickness_over_radius = 1e-2\n", "")
+            ),
+            &["mesh.refinements", "tension ensemble"],
+        ),
+    ];
+    for (i, (text, needles)) in cases.iter().enumerate() {
+        assert_bad(&run_text(&format!("held-{i}.toml"), text), needles);
+    }
+}
+
+/// The tension ensemble and the v̄ ensemble are Legendre partners: the v̄ ensemble at the v̄ the held tension reached
+/// (on the same physical vesicle: the tension run's solid fraction and t/R of its reached area) reports that
+/// tension back from its fluid-area multiplier, and the same elastic energy. The tension run holds the volume of
+/// v̄₀ = 0.995 at the reference area A₀, so its area is A = A₀ (v̄₀/v̄)^{2/3} and τR²/B in the area's radius is
+/// τ̃ A/A₀. Unconverted (φs and t/R as given), the partner's tension is 30 % off.
+#[test]
+fn tension_and_volume_ensembles_are_legendre_partners_in_a_scene() {
+    let held = vesicle_json(
+        "held-tension.toml",
+        &format!("{VESICLE}[vesicle]\nreduced_tension = 1000.0\n"),
+    );
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    let v = f(&held, "reduced_volume");
+    assert_eq!(f(&held, "reduced_tension"), 1000.0);
+    let g = f(&held, "grand_energy_over_8pi_b");
+    let a = (0.995 / v).powf(2.0 / 3.0);
+    assert!(
+        (g - f(&held, "energy_over_8pi_b") - 500.0 * a).abs() < 1e-9 * g,
+        "{held}"
+    );
+    let partner = vesicle_json(
+        "partner.toml",
+        &format!(
+            "[domain]\nalpha = 1.0\nsolid_area_fraction = {}\n[mesh]\nfacets = 500\n[elasticity]\n\
+             thickness_over_radius = {}\n[vesicle]\nreduced_volume = {v}\n",
+            0.08 / a,
+            1e-2 / a.sqrt()
+        ),
+    );
+    let tau = f(&partner, "reduced_tension");
+    assert!(
+        (tau - 1000.0 * a).abs() < 0.05 * 1000.0,
+        "τR²/B {tau} vs {}",
+        1000.0 * a
+    );
+    let (e1, e2) = (
+        f(&held, "energy_over_8pi_b"),
+        f(&partner, "energy_over_8pi_b"),
+    );
+    assert!((e1 - e2).abs() < 1e-3 * e1, "E/8πB {e1} vs {e2}");
+    assert!(partner["grand_energy_over_8pi_b"].is_null());
+}

@@ -180,7 +180,7 @@ impl Stages {
                 || sc
                     .vesicle
                     .as_ref()
-                    .is_some_and(|v| v.reduced_volume.is_some()),
+                    .is_some_and(|v| v.has_minimisation_target()),
             sweep: sc.sweep.is_some(),
             prediction: sc.prediction.is_some(),
         }
@@ -215,7 +215,8 @@ fn check_sections(
                 "no stage uses it: add `[cooling]` for the tension history or `reduced_volume` for a minimisation",
             ));
         }
-        if let (Some(d), false) = (v.diameter_um, st.tension || st.prediction) {
+        let tension_target = v.tension_mn_per_m.is_some() && st.vesicle;
+        if let (Some(d), false) = (v.diameter_um, st.tension || st.prediction || tension_target) {
             return Err(ctx.invalid(
                 "vesicle.diameter_um",
                 d,
@@ -300,7 +301,7 @@ pub fn run_with(loaded: &LoadedScene, mesh_out: Option<&Path>) -> Result<SceneOu
         domain: sc.domain.as_ref(),
         mesh: sc.mesh.as_ref(),
         elasticity: sc.elasticity.as_ref(),
-        reduced_volume: sc.vesicle.as_ref().and_then(|v| v.reduced_volume),
+        vesicle: sc.vesicle.as_ref(),
         mesh_out,
     };
     let sweep_inputs = sc.sweep.as_ref().map(|section| sweep_stage::SweepInputs {
@@ -442,6 +443,15 @@ pub fn summary(out: &SceneOutput) -> String {
             v.facets,
             v.seconds
         ));
+        match (v.reduced_tension, v.grand_energy_over_8pi_b) {
+            (Some(t), Some(g)) => s.push_str(&format!(
+                "  held tension τR²/B = {t:.4e}: G/8πB = E/8πB + τ̃A/(2A₀) = {g:.6}\n"
+            )),
+            (Some(t), None) => s.push_str(&format!(
+                "  tension τR²/B = {t:.6e} (fluid-area multiplier)\n"
+            )),
+            _ => {}
+        }
         if let Some(c) = &v.mesh_convergence {
             for l in &c.levels {
                 s.push_str(&format!(

@@ -21,6 +21,21 @@ pub struct VesicleSection {
     pub diameter_um: Option<f64>,
     /// Target reduced volume v̄ = √(36π) V/A^{3/2}, in (0, 1) (vesicle minimisation).
     pub reduced_volume: Option<f64>,
+    /// A held reduced tension τR²/B, in [0, 10⁸], instead of `reduced_volume` (vesicle minimisation in the tension
+    /// ensemble).
+    pub reduced_tension: Option<f64>,
+    /// A held tension, mN/m, in [0, 100], instead of `reduced_volume` (needs `diameter_um`; B from
+    /// `elasticity.bending_kt`).
+    pub tension_mn_per_m: Option<f64>,
+}
+
+impl VesicleSection {
+    /// Whether a vesicle minimisation target (v̄ or a tension) is given.
+    pub(crate) fn has_minimisation_target(&self) -> bool {
+        self.reduced_volume.is_some()
+            || self.reduced_tension.is_some()
+            || self.tension_mn_per_m.is_some()
+    }
 }
 
 /// `[cooling]`: a linear ramp by default; `hold_c` adds a hold (ramp then hold), `tail_time_constant_minutes`

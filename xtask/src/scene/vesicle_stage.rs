@@ -44,6 +44,8 @@ pub struct ElasticitySection {
     pub thickness_over_radius: Option<f64>,
     /// Poisson ratio ν, (−1, 0.5) (paper: 0.4).
     pub poisson_ratio: Option<f64>,
+    /// Bending modulus B, k_BT, in (0, 10⁴] (default 25): converts `vesicle.tension_mn_per_m` to τR²/B.
+    pub bending_kt: Option<f64>,
 }
 
 /// The `"vesicle"` JSON output.
@@ -82,6 +84,13 @@ pub struct VesicleOutput {
     /// The Richardson estimate over the base mesh and the `mesh.refinements` levels (absent without them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh_convergence: Option<MeshConvergenceOutput>,
+    /// τR²/B: the held one in the tension ensemble, else the v̄ ensemble's from the fluid-area multiplier
+    /// (`minimize::Relaxation::reduced_tension`; absent for a fluid vesicle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reduced_tension: Option<f64>,
+    /// G/(8πB) = E/(8πB) + τ̃A/(2A₀) in the tension ensemble (`minimize::TensionReport`); absent in the v̄ ensemble.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grand_energy_over_8pi_b: Option<f64>,
 }
 
 /// One mesh level of `mesh_convergence`.
@@ -117,10 +126,20 @@ pub struct MeshConvergenceOutput {
 }
 
 /// The validated inputs of the minimisation.
+/// What the minimisation holds: the reduced volume, or a reduced tension τR²/B (tension ensemble).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Held {
+    ReducedVolume(f64),
+    ReducedTension(f64),
+}
+
+/// The reference reduced volume of the tension ensemble (its held volume, and the v̄ of its start state).
+const TENSION_START_REDUCED_VOLUME: f64 = 0.995;
+
 pub(crate) struct VesiclePlan {
     phi: f64,
     alpha: f64,
-    v: f64,
+    held: Held,
     facets: usize,
     refinements: Vec<f64>,
     t: f64,
@@ -133,7 +152,7 @@ pub(crate) struct VesicleInputs<'a> {
     pub domain: Option<&'a DomainSection>,
     pub mesh: Option<&'a MeshSection>,
     pub elasticity: Option<&'a ElasticitySection>,
-    pub reduced_volume: Option<f64>,
+    pub vesicle: Option<&'a super::VesicleSection>,
     pub mesh_out: Option<&'a Path>,
 }
 
@@ -155,14 +174,8 @@ impl VesicleInputs<'_> {
                 ("domain.solid_area_fraction", phi),
             )?;
         }
-        let v = self.reduced_volume.ok_or_else(|| {
-            ctx.invalid(
-                "vesicle.reduced_volume",
-                "missing",
-                "the minimisation needs a target reduced volume in (0, 1)",
-            )
-        })?;
-        let v = ctx.in_open("vesicle.reduced_volume", v, 0.0, 1.0)?;
+        let e = self.elasticity.cloned().unwrap_or_default();
+        let held = self.held(ctx, &e, phi)?;
         let facets = self.mesh.and_then(|m| m.facets).unwrap_or(2500);
         if !(500..=200_000).contains(&facets) {
             return Err(ctx.invalid("mesh.facets", facets, "must be in [500, 200000]"));
@@ -173,6 +186,14 @@ impl VesicleInputs<'_> {
             .unwrap_or_default();
         if !refinements.is_empty() {
             let listed = format!("{refinements:?}");
+            if let Held::ReducedTension(_) = held {
+                return Err(ctx.invalid(
+                    "mesh.refinements",
+                    listed,
+                    "are not run in the tension ensemble: give `vesicle.reduced_volume`, or use a `[prediction]` \
+                     scene for two-mesh error estimates at a tension",
+                ));
+            }
             if phi == 0.0 {
                 return Err(ctx.invalid(
                     "mesh.refinements",
@@ -201,7 +222,6 @@ impl VesicleInputs<'_> {
                 ));
             }
         }
-        let e = self.elasticity.cloned().unwrap_or_default();
         let t = ctx.in_closed(
             "elasticity.thickness_over_radius",
             e.thickness_over_radius.unwrap_or(1e-4),
@@ -224,7 +244,7 @@ impl VesicleInputs<'_> {
         Ok(VesiclePlan {
             phi,
             alpha,
-            v,
+            held,
             facets,
             refinements,
             t,
@@ -233,13 +253,77 @@ impl VesicleInputs<'_> {
         })
     }
 
+    /// Exactly one of `vesicle.reduced_volume`, `vesicle.reduced_tension` and `vesicle.tension_mn_per_m`; a tension
+    /// in mN/m becomes τR²/B with R = `vesicle.diameter_um`/2 and B = `elasticity.bending_kt`.
+    fn held(&self, ctx: &Ctx, e: &ElasticitySection, phi: f64) -> Result<Held, XtaskError> {
+        let v = self.vesicle.cloned().unwrap_or_default();
+        let given = [
+            ("vesicle.reduced_volume", v.reduced_volume),
+            ("vesicle.reduced_tension", v.reduced_tension),
+            ("vesicle.tension_mn_per_m", v.tension_mn_per_m),
+        ];
+        let set: Vec<&str> = given
+            .iter()
+            .filter(|g| g.1.is_some())
+            .map(|g| g.0)
+            .collect();
+        if set.len() > 1 {
+            return Err(ctx.invalid(
+                set[1],
+                "given with ".to_string() + set[0],
+                "give exactly one of `reduced_volume`, `reduced_tension` and `tension_mn_per_m`",
+            ));
+        }
+        if let (Some(b), None) = (e.bending_kt, v.tension_mn_per_m) {
+            return Err(ctx.invalid(
+                "elasticity.bending_kt",
+                b,
+                "only converts `vesicle.tension_mn_per_m` to τR²/B: remove it",
+            ));
+        }
+        let reduced = match (v.reduced_volume, v.reduced_tension, v.tension_mn_per_m) {
+            (Some(x), _, _) => return Ok(Held::ReducedVolume(ctx.in_open("vesicle.reduced_volume", x, 0.0, 1.0)?)),
+            (_, Some(t), _) => ctx.in_closed("vesicle.reduced_tension", t, 0.0, 1e8)?,
+            (_, _, Some(t)) => {
+                let t = ctx.in_closed("vesicle.tension_mn_per_m", t, 0.0, 100.0)?;
+                let d = v.diameter_um.ok_or_else(|| {
+                    ctx.invalid(
+                        "vesicle.diameter_um",
+                        "missing",
+                        "`vesicle.tension_mn_per_m` needs the diameter (µm, in (0, 10⁴]) for τR²/B",
+                    )
+                })?;
+                let d = ctx.in_closed("vesicle.diameter_um", d, f64::MIN_POSITIVE, 1e4)?;
+                let b = ctx.in_closed("elasticity.bending_kt", e.bending_kt.unwrap_or(25.0), f64::MIN_POSITIVE, 1e4)?;
+                let reduced = t / morphology::legendre::tension_mn_per_m(1.0, b, 0.5 * d);
+                ctx.in_closed("vesicle.tension_mn_per_m (as τR²/B)", reduced, 0.0, 1e8)?
+            }
+            (None, None, None) => {
+                return Err(ctx.invalid(
+                    "vesicle.reduced_volume",
+                    "missing",
+                    "the minimisation needs a target reduced volume in (0, 1), or a held `reduced_tension` (τR²/B) \
+                     or `tension_mn_per_m`",
+                ))
+            }
+        };
+        if phi == 0.0 {
+            return Err(ctx.invalid(
+                "domain.solid_area_fraction",
+                0,
+                "a held tension needs a composite vesicle (φs > 0); give the fluid vesicle a `reduced_volume`",
+            ));
+        }
+        Ok(Held::ReducedTension(reduced))
+    }
+
     /// Runs the minimisation of a validated plan ([`Self::validate`]).
     pub(crate) fn run(&self, ctx: &Ctx, plan: &VesiclePlan) -> Result<VesicleOutput, XtaskError> {
         let start = Instant::now();
-        let (relaxed, levels) = if plan.phi == 0.0 {
-            (relaxed_fluid(plan)?, Vec::new())
-        } else {
-            relaxed_composite(ctx, plan)?
+        let (relaxed, levels) = match plan.held {
+            _ if plan.phi == 0.0 => (relaxed_fluid(plan)?, Vec::new()),
+            Held::ReducedTension(t) => (relaxed_at_tension(plan, t)?, Vec::new()),
+            Held::ReducedVolume(_) => relaxed_composite(ctx, plan)?,
         };
         let mesh_convergence = mesh_convergence(levels)?;
         if let Some(p) = &plan.mesh_out {
@@ -252,6 +336,8 @@ impl VesicleInputs<'_> {
             outcome,
             iterations,
             exact_fallback,
+            reduced_tension,
+            grand_energy_over_8pi_b,
             ..
         } = relaxed;
         let VesicleReport {
@@ -279,7 +365,19 @@ impl VesicleInputs<'_> {
             seconds: start.elapsed().as_secs_f64(),
             exact_fallback,
             mesh_convergence,
+            reduced_tension,
+            grand_energy_over_8pi_b,
         })
+    }
+}
+
+impl VesiclePlan {
+    /// The held reduced volume, or the tension ensemble's reference one.
+    fn reduced_volume(&self) -> f64 {
+        match self.held {
+            Held::ReducedVolume(v) => v,
+            Held::ReducedTension(_) => TENSION_START_REDUCED_VOLUME,
+        }
     }
 }
 
@@ -291,6 +389,8 @@ struct Relaxed {
     outcome: minimize::Outcome,
     iterations: usize,
     exact_fallback: Option<String>,
+    reduced_tension: Option<f64>,
+    grand_energy_over_8pi_b: Option<f64>,
     setup: crate::mesh_out::ElasticSetup,
 }
 
@@ -300,7 +400,8 @@ fn compute_err(e: minimize::MinimizeError) -> XtaskError {
 
 /// The fluid vesicle of a plan with φs = 0 ([`relax_fluid`]).
 fn relaxed_fluid(plan: &VesiclePlan) -> Result<Relaxed, XtaskError> {
-    let (surface, problem, outcome) = relax_fluid(plan.facets, plan.v).map_err(compute_err)?;
+    let (surface, problem, outcome) =
+        relax_fluid(plan.facets, plan.reduced_volume()).map_err(compute_err)?;
     let report = problem.report(&outcome.state.x).map_err(compute_err)?;
     let setup = crate::mesh_out::ElasticSetup {
         reference: surface.positions().to_vec(),
@@ -313,6 +414,56 @@ fn relaxed_fluid(plan: &VesiclePlan) -> Result<Relaxed, XtaskError> {
         report,
         outcome,
         exact_fallback: None,
+        reduced_tension: None,
+        grand_energy_over_8pi_b: None,
+        setup,
+    })
+}
+
+/// The composite vesicle of a plan relaxed in the tension ensemble at τ̃ = `reduced_tension`
+/// ([`minimize::relax_tension`]: the v̄ ensemble at [`TENSION_START_REDUCED_VOLUME`], then the continuation in
+/// tension at that volume).
+fn relaxed_at_tension(plan: &VesiclePlan, reduced_tension: f64) -> Result<Relaxed, XtaskError> {
+    let t0 = Instant::now();
+    let spec = mesh::CompositeSpec::new(plan.alpha, plan.phi, plan.facets);
+    let volume = Protocol::new(spec, plan.t, plan.nu, TENSION_START_REDUCED_VOLUME);
+    let protocol = minimize::TensionProtocol::new(volume, reduced_tension);
+    let mut observer = |p: minimize::TensionProgress| match p {
+        minimize::TensionProgress::Volume(Progress::Stage(s)) => eprintln!(
+            "[vesicle] v̄-ensemble start {:?}: converged {} in {} iterations, {:.1} s",
+            s.stage, s.converged, s.iterations, s.seconds
+        ),
+        minimize::TensionProgress::Step(s) => eprintln!(
+            "[vesicle] tension τR²/B = {:.4e}: converged {} in {} iterations ({:.1} s)",
+            s.reduced_tension,
+            s.converged,
+            s.iterations,
+            t0.elapsed().as_secs_f64()
+        ),
+        _ => {}
+    };
+    let r = minimize::relax_tension(&protocol, &mut observer).map_err(|e| {
+        XtaskError::Compute(format!(
+            "vesicle minimisation at τR²/B = {reduced_tension:e}: {e}"
+        ))
+    })?;
+    let setup = crate::mesh_out::ElasticSetup {
+        reference: r.mesh.reference_positions.clone(),
+        parameters: elastic::Parameters {
+            young_modulus: r.young_modulus,
+            poisson_ratio: plan.nu,
+            ..elastic::Parameters::default()
+        },
+    };
+    Ok(Relaxed {
+        surface: r.mesh.surface.clone(),
+        x: r.outcome.state.x.clone(),
+        report: r.report.vesicle,
+        iterations: r.iterations,
+        exact_fallback: None,
+        reduced_tension: Some(r.report.reduced_tension),
+        grand_energy_over_8pi_b: Some(r.report.grand_energy_over_8pi_b),
+        outcome: r.outcome,
         setup,
     })
 }
@@ -366,6 +517,8 @@ fn relaxed_composite(
         surface: r.mesh.surface.clone(),
         x: r.outcome.state.x.clone(),
         exact_fallback: r.exact_fallback.clone(),
+        reduced_tension: r.reduced_tension().ok(),
+        grand_energy_over_8pi_b: None,
         report: r.report,
         iterations: r.iterations,
         outcome: r.outcome,
@@ -383,7 +536,7 @@ fn relax_level(
     label: &str,
 ) -> Result<(minimize::Relaxation, f64), XtaskError> {
     let t0 = Instant::now();
-    let protocol = Protocol::new(spec, plan.t, plan.nu, plan.v);
+    let protocol = Protocol::new(spec, plan.t, plan.nu, plan.reduced_volume());
     let mut throttle = IterationThrottle::default();
     let mut observer = |p: Progress| match p {
         Progress::Stage(s) => eprintln!(
