@@ -96,13 +96,13 @@ fn gradients(p: &minimize::Problem, surface: &mesh::Surface, x: &[f64], nu: &[f6
         );
     };
     for t in p.terms() {
-        t.function.gradient(x, &mut g);
+        t.gradient(x, &mut g).expect("gradient");
         g.iter_mut().for_each(|v| *v *= t.weight);
         report(&t.name, &g);
         total.iter_mut().zip(&g).for_each(|(a, b)| *a += b);
     }
     for (c, nu) in p.constraints().iter().zip(nu) {
-        c.function.gradient(x, &mut g);
+        c.gradient(x, &mut g).expect("gradient");
         println!("  nu {} = {nu:.3e}", c.name);
         total.iter_mut().zip(&g).for_each(|(a, b)| *a += nu * b);
     }

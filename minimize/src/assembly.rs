@@ -3,6 +3,7 @@
 //! the reduced (free) coordinates.
 
 use crate::error::MinimizeError;
+use crate::function::FunctionError;
 use crate::pattern::{SymmetricPattern, DROPPED};
 use crate::problem::Problem;
 
@@ -241,24 +242,40 @@ impl Assembly {
     }
 
     /// Reduced gradient of the energy, ∇E, into `g` (length n).
-    pub(crate) fn energy_gradient(&mut self, problem: &Problem, x: &[f64], g: &mut [f64]) {
+    pub(crate) fn energy_gradient(
+        &mut self,
+        problem: &Problem,
+        x: &[f64],
+        g: &mut [f64],
+    ) -> Result<(), FunctionError> {
         g.fill(0.0);
         let mut scratch = std::mem::take(&mut self.scratch_gradient);
+        let mut result = Ok(());
         for t in problem.terms() {
             if t.weight == 0.0 {
                 continue;
             }
-            t.function.gradient(x, &mut scratch);
+            result = t.gradient(x, &mut scratch);
+            if result.is_err() {
+                break;
+            }
             self.gather(&scratch, g, t.weight, true);
         }
         self.scratch_gradient = scratch;
+        result
     }
 
     /// Constraint residuals c\_k − target\_k into `r`.
-    pub(crate) fn constraint_residuals(&self, problem: &Problem, x: &[f64], r: &mut [f64]) {
+    pub(crate) fn constraint_residuals(
+        &self,
+        problem: &Problem,
+        x: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), FunctionError> {
         for (c, r) in problem.constraints().iter().zip(r.iter_mut()) {
-            *r = c.function.value(x) - c.target;
+            *r = c.value(x)? - c.target;
         }
+        Ok(())
     }
 
     /// Reduced constraint gradients, one row per constraint.
@@ -267,13 +284,18 @@ impl Assembly {
         problem: &Problem,
         x: &[f64],
         rows: &mut [Vec<f64>],
-    ) {
+    ) -> Result<(), FunctionError> {
         let mut scratch = std::mem::take(&mut self.scratch_gradient);
+        let mut result = Ok(());
         for (c, row) in problem.constraints().iter().zip(rows.iter_mut()) {
-            c.function.gradient(x, &mut scratch);
+            result = c.gradient(x, &mut scratch);
+            if result.is_err() {
+                break;
+            }
             self.gather(&scratch, row, 1.0, false);
         }
         self.scratch_gradient = scratch;
+        result
     }
 
     /// Hessian of the Lagrangian Σ w ∇²E\_t + Σ\_k ν\_k ∇²c\_k into `values` (pattern order); with
@@ -286,7 +308,7 @@ impl Assembly {
         nu: &[f64],
         convexified: bool,
         values: &mut [f64],
-    ) {
+    ) -> Result<(), FunctionError> {
         let mut frames = self.frames.take();
         let target: &mut [f64] = match frames.as_mut() {
             Some(fm) => &mut fm.full_values,
@@ -296,26 +318,31 @@ impl Assembly {
         let weighted = problem
             .terms()
             .iter()
-            .map(|t| (t.weight, &t.function, convexified))
+            .map(|t| (t.weight, &t.name, &t.function, convexified))
             .zip(self.term_maps.iter().zip(&self.term_weights))
             .chain(
                 problem
                     .constraints()
                     .iter()
                     .zip(nu)
-                    .map(|(c, &n)| (n, &c.function, false))
+                    .map(|(c, &n)| (n, &c.name, &c.function, false))
                     .zip(self.constraint_maps.iter().zip(&self.constraint_weights)),
             );
-        for ((w, f, convex), (map, orbit)) in weighted {
+        let mut result = Ok(());
+        for ((w, name, f, convex), (map, orbit)) in weighted {
             if w == 0.0 || map.is_empty() {
                 continue;
             }
             let h = &mut self.scratch_hessian[..map.len()];
-            match (orbit, convex) {
+            let filled = match (orbit, convex) {
                 (Some(weights), false) => f.weighted_hessian_values(x, weights, h),
                 (Some(weights), true) => f.weighted_convexified_hessian_values(x, weights, h),
                 (None, false) => f.hessian_values(x, h),
                 (None, true) => f.convexified_hessian_values(x, h),
+            };
+            if let Err(e) = filled {
+                result = Err(FunctionError::new(name, e));
+                break;
             }
             for (&slot, &v) in map.iter().zip(h.iter()) {
                 if slot != DROPPED {
@@ -324,9 +351,12 @@ impl Assembly {
             }
         }
         if let Some(fm) = frames.as_mut() {
-            fm.transform(values);
+            if result.is_ok() {
+                fm.transform(values);
+            }
         }
         self.frames = frames;
+        result
     }
 }
 
@@ -643,10 +673,12 @@ mod tests {
             // A refill after another one (other multipliers) leaves nothing stale behind.
             let other: Vec<f64> = nu.iter().map(|v| -3.0 * v + 1.0).collect();
             weighted.update_frames(problem, &x);
-            weighted.lagrangian_hessian(problem, &x, &other, false, &mut hw);
+            weighted
+                .lagrangian_hessian(problem, &x, &other, false, &mut hw)
+                .unwrap();
             for (a, h) in [(&mut weighted, &mut hw), (&mut whole, &mut hf)] {
                 a.update_frames(problem, &x);
-                a.lagrangian_hessian(problem, &x, &nu, false, h);
+                a.lagrangian_hessian(problem, &x, &nu, false, h).unwrap();
             }
             let scale = hf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let worst = hw

@@ -65,11 +65,11 @@ impl Minimizer {
         start: Instant,
         observer: &mut dyn FnMut(&IterationRecord),
     ) -> Result<(), MinimizeError> {
-        let gap: Vec<f64> = problem
+        let gap = problem
             .constraints()
             .iter()
-            .map(|c| c.function.value(x) - c.target)
-            .collect();
+            .map(|c| Ok(c.value(x)? - c.target))
+            .collect::<Result<Vec<f64>, crate::FunctionError>>()?;
         let outer = self.settings.clone();
         let result = self.approach(problem, x, &gap, iteration, history, start, observer);
         self.target_offsets.fill(0.0);
@@ -94,12 +94,12 @@ impl Minimizer {
             return Err(self.fail(
                 Failure::NonFinite("constraint value"),
                 0,
-                self.at(problem, x, 0),
+                self.at(problem, x, 0)?,
             ));
         }
         // A folded start stays folded whatever the targets.
         if let Err(reason) = problem.check(x) {
-            return Err(self.fail(Failure::Tangled(reason), 0, self.at(problem, x, 0)));
+            return Err(self.fail(Failure::Tangled(reason), 0, self.at(problem, x, 0)?));
         }
         let outer = self.settings.clone();
         // Loose intermediate minima: the shape only has to stay smooth on the way.
@@ -114,7 +114,7 @@ impl Minimizer {
         while s < 1.0 {
             if ds < MIN_STEP {
                 let failure = failure.unwrap_or(Failure::Restoration(f64::INFINITY, 0));
-                return Err(self.fail(failure, *iteration, self.at(problem, x, *iteration)));
+                return Err(self.fail(failure, *iteration, self.at(problem, x, *iteration)?));
             }
             let next = (s + ds).min(1.0);
             for (o, g) in self.target_offsets.iter_mut().zip(gap) {
@@ -155,14 +155,13 @@ impl Minimizer {
     }
 
     /// The state at `x` for an error report.
-    fn at(&self, problem: &Problem, x: &[f64], iteration: usize) -> crate::State {
-        self.state(
-            x,
-            problem.energy(x),
-            iteration,
-            f64::INFINITY,
-            f64::INFINITY,
-            problem,
-        )
+    fn at(
+        &self,
+        problem: &Problem,
+        x: &[f64],
+        iteration: usize,
+    ) -> Result<crate::State, crate::FunctionError> {
+        let energy = problem.energy(x)?;
+        self.state(x, energy, iteration, f64::INFINITY, f64::INFINITY, problem)
     }
 }

@@ -37,27 +37,31 @@ impl Minimizer {
         }
         self.assembly.update_frames(problem, x);
         let mut cons = std::mem::take(&mut self.cons);
-        self.assembly.constraint_gradients(problem, x, &mut cons);
+        let gradients = self.assembly.constraint_gradients(problem, x, &mut cons);
         self.cons = cons;
+        gradients?;
         let mut hv = std::mem::take(&mut self.h_values);
-        self.assembly
+        let filled = self
+            .assembly
             .lagrangian_hessian(problem, x, multipliers, false, &mut hv);
         self.h_values = hv;
-        self.factor_with_shift(0.0)
-            .map_err(|(shift, reason)| MinimizeError::Factorization {
+        filled?;
+        if let Err((shift, reason)) = self.factor_with_shift(0.0) {
+            return Err(MinimizeError::Factorization {
                 iteration: 0,
                 shift,
                 reason,
                 last: Box::new(crate::solver::State {
                     x: x.to_vec(),
-                    energy: problem.energy(x),
+                    energy: problem.energy(x)?,
                     multipliers: multipliers.to_vec(),
                     iteration: 0,
                     step: f64::NAN,
                     gradient: f64::NAN,
-                    constraint_residual: problem.constraint_residual(x),
+                    constraint_residual: problem.constraint_residual(x)?,
                 }),
-            })?;
+            });
+        }
         self.factor_x = x.to_vec();
         self.factor_convexified = false;
         self.bordered.prepare(&mut self.factor, &self.cons);

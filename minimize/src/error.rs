@@ -1,5 +1,6 @@
 //! The one error type of the crate.
 
+use crate::function::FunctionError;
 use crate::solver::State;
 
 /// Everything that can go wrong when building or minimising a [`crate::Problem`].
@@ -25,6 +26,17 @@ pub enum MinimizeError {
         name: String,
         /// What is wrong.
         reason: String,
+    },
+    /// A function could not be evaluated (its error, typed, in `source`).
+    #[error("evaluation failed at iteration {iteration}: {source}")]
+    Function {
+        /// The failing function's name and error.
+        #[source]
+        source: FunctionError,
+        /// Iteration at which it failed (0: before the first).
+        iteration: usize,
+        /// Last accepted state, if the failure happened during a run.
+        last: Option<Box<State>>,
     },
     /// Energy, gradient, Hessian or constraint became NaN or infinite.
     #[error("non-finite {what} at iteration {iteration}")]
@@ -117,7 +129,31 @@ impl MinimizeError {
             | Self::Tangled { last, .. }
             | Self::NotConverged { last, .. } => Some(last),
             Self::ContinuationFailed { source, .. } => source.last_state(),
+            Self::Function { last, .. } => last.as_deref(),
             Self::InvalidInput { .. } | Self::BadFunction { .. } | Self::Mesh { .. } => None,
+        }
+    }
+}
+
+impl From<FunctionError> for MinimizeError {
+    /// A failed evaluation outside a run (no iteration, no last state).
+    fn from(source: FunctionError) -> Self {
+        Self::Function {
+            source,
+            iteration: 0,
+            last: None,
+        }
+    }
+}
+
+impl MinimizeError {
+    /// The failed evaluation behind this error (directly, or behind a failed
+    /// continuation), if there is one.
+    pub fn function_error(&self) -> Option<&FunctionError> {
+        match self {
+            Self::Function { source, .. } => Some(source),
+            Self::ContinuationFailed { source, .. } => source.function_error(),
+            _ => None,
         }
     }
 }

@@ -61,7 +61,7 @@ impl Minimizer {
             });
         }
         self.check_shape(problem, x)?;
-        let energy_before = problem.energy(x);
+        let energy_before = problem.energy(x)?;
         let mut rng = SplitMix64::new(seed);
         let mut xt = x.to_vec();
         for (i, fixed) in problem.fixed().iter().enumerate() {

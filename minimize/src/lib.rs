@@ -24,7 +24,7 @@ pub mod vesicle;
 
 pub use error::MinimizeError;
 pub use factor::ShiftedCholesky;
-pub use function::{LinearFunction, SmoothFunction};
+pub use function::{EvaluationError, FunctionError, LinearFunction, SmoothFunction};
 pub use gauge::{
     rigid_body_constraints, rigid_body_constraints_on, rigid_body_gauge, rigid_body_modes,
 };

@@ -2,7 +2,7 @@
 //! with targets, and fixed coordinates (a gauge that removes exact zero modes).
 
 use crate::error::MinimizeError;
-use crate::function::SmoothFunction;
+use crate::function::{FunctionError, SmoothFunction};
 
 /// One weighted energy term, E\_t = w · f(x).
 pub struct Term {
@@ -12,6 +12,22 @@ pub struct Term {
     pub function: Box<dyn SmoothFunction>,
     /// Its weight (stiffness continuation and regularisation ramps change it).
     pub weight: f64,
+}
+
+impl Term {
+    /// f(x) (unweighted), its error named after the term.
+    pub fn value(&self, x: &[f64]) -> Result<f64, FunctionError> {
+        self.function
+            .value(x)
+            .map_err(|e| FunctionError::new(&self.name, e))
+    }
+
+    /// ∇f(x) (unweighted) into `g`, its error named after the term.
+    pub fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), FunctionError> {
+        self.function
+            .gradient(x, g)
+            .map_err(|e| FunctionError::new(&self.name, e))
+    }
 }
 
 /// One equality constraint c(x) = target, met to `tolerance · scale`.
@@ -26,18 +42,39 @@ pub struct Constraint {
     pub scale: f64,
 }
 
+impl Constraint {
+    /// c(x), its error named after the constraint.
+    pub fn value(&self, x: &[f64]) -> Result<f64, FunctionError> {
+        self.function
+            .value(x)
+            .map_err(|e| FunctionError::new(&self.name, e))
+    }
+
+    /// ∇c(x) into `g`, its error named after the constraint.
+    pub fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), FunctionError> {
+        self.function
+            .gradient(x, g)
+            .map_err(|e| FunctionError::new(&self.name, e))
+    }
+}
+
 /// Minimise E(x) = Σ\_t w\_t f\_t(x) subject to c\_k(x) = target\_k, with the
 /// coordinates in `fixed` held at their initial values.
 ///
 /// ```
-/// use minimize::{Problem, SmoothFunction};
+/// use minimize::{EvaluationError, Problem, SmoothFunction};
 /// struct Sum(usize);
 /// impl SmoothFunction for Sum {
 ///     fn dim(&self) -> usize { self.0 }
 ///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { vec![] }
-///     fn value(&self, x: &[f64]) -> f64 { x.iter().sum() }
-///     fn gradient(&self, _x: &[f64], g: &mut [f64]) { g.fill(1.0) }
-///     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+///     fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> { Ok(x.iter().sum()) }
+///     fn gradient(&self, _x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
+///         g.fill(1.0);
+///         Ok(())
+///     }
+///     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> Result<(), EvaluationError> {
+///         Ok(())
+///     }
 /// }
 /// let mut p = Problem::new(2).unwrap();
 /// p.add_constraint("sum", Box::new(Sum(2)), 1.0).unwrap();
@@ -326,28 +363,24 @@ impl Problem {
         &self.metric
     }
 
-    /// E(x).
-    pub fn energy(&self, x: &[f64]) -> f64 {
-        self.terms
-            .iter()
-            .map(|t| t.weight * t.function.value(x))
-            .sum()
+    /// E(x); the first term that cannot be evaluated is the error.
+    pub fn energy(&self, x: &[f64]) -> Result<f64, FunctionError> {
+        self.terms.iter().map(|t| Ok(t.weight * t.value(x)?)).sum()
     }
 
     /// The weighted value of every term, by name.
-    pub fn term_energies(&self, x: &[f64]) -> Vec<(String, f64)> {
+    pub fn term_energies(&self, x: &[f64]) -> Result<Vec<(String, f64)>, FunctionError> {
         self.terms
             .iter()
-            .map(|t| (t.name.clone(), t.weight * t.function.value(x)))
+            .map(|t| Ok((t.name.clone(), t.weight * t.value(x)?)))
             .collect()
     }
 
     /// Largest relative constraint residual max\_k |c\_k(x) − target\_k| / scale\_k.
-    pub fn constraint_residual(&self, x: &[f64]) -> f64 {
-        self.constraints
-            .iter()
-            .map(|c| (c.function.value(x) - c.target).abs() / c.scale)
-            .fold(0.0, f64::max)
+    pub fn constraint_residual(&self, x: &[f64]) -> Result<f64, FunctionError> {
+        self.constraints.iter().try_fold(0.0, |m: f64, c| {
+            Ok(m.max((c.value(x)? - c.target).abs() / c.scale))
+        })
     }
 
     /// The first `Err` of any function's [`SmoothFunction::check`].

@@ -310,10 +310,10 @@ pub struct Relaxation {
     /// error of the first attempt, with [`Protocol::volume_hessian`] convexified (its stages went
     /// to the observer; [`Self::stages`] and [`Self::iterations`] are the second attempt's).
     /// `None` if the first attempt succeeded.
-    pub exact_fallback: Option<String>,
+    pub exact_fallback: Option<Box<MinimizeError>>,
     /// Why a run of [`relax_composite_from`] left the carried coarse state and ran the protocol
     /// from its own start instead (the error of the continued run); `None` otherwise.
-    pub continuation_fallback: Option<String>,
+    pub continuation_fallback: Option<Box<MinimizeError>>,
     /// The run's workspace (factorisation, scatter maps) while it is kept; dropped
     /// before the full-space check so the two factorisations never coexist (peak
     /// memory), and rebuilt by [`Relaxation::stiffen`] if needed (every run starts
@@ -732,7 +732,7 @@ pub fn relax_composite_from(
             ) =>
         {
             let mut fresh = relax_mesh(protocol, mesh, None, None, start, observer)?;
-            fresh.continuation_fallback = Some(e.to_string());
+            fresh.continuation_fallback = Some(Box::new(e));
             Ok(fresh)
         }
         result => result,
@@ -771,7 +771,7 @@ fn relax_mesh(
                 ..protocol.clone()
             };
             let mut second = relax_on(&exact, mesh, positions, observer)?;
-            second.exact_fallback = Some(e.to_string());
+            second.exact_fallback = Some(Box::new(e));
             second
         }
         result => result?,

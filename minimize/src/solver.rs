@@ -12,6 +12,7 @@ use crate::assembly::{Assembly, Shape};
 use crate::dense::{axpy, dot, norm_inf, SymPinv};
 use crate::error::MinimizeError;
 use crate::factor::ShiftedCholesky;
+use crate::function::FunctionError;
 use crate::kkt::{Bordered, Ppcg};
 use crate::problem::Problem;
 
@@ -288,24 +289,30 @@ pub struct Counts {
 /// (continuation in stiffness or targets reuses the symbolic factorisation).
 ///
 /// ```
-/// use minimize::{Minimizer, Problem, Settings, SmoothFunction};
+/// use minimize::{EvaluationError, Minimizer, Problem, Settings, SmoothFunction};
+/// type R<T> = Result<T, EvaluationError>;
 /// /// ½‖x − a‖²
 /// struct Dist(Vec<f64>);
 /// impl SmoothFunction for Dist {
 ///     fn dim(&self) -> usize { self.0.len() }
 ///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { (0..self.0.len()).map(|i| (i, i)).collect() }
-///     fn value(&self, x: &[f64]) -> f64 { 0.5 * x.iter().zip(&self.0).map(|(x, a)| (x - a).powi(2)).sum::<f64>() }
-///     fn gradient(&self, x: &[f64], g: &mut [f64]) { for i in 0..x.len() { g[i] = x[i] - self.0[i] } }
-///     fn hessian_values(&self, _x: &[f64], h: &mut [f64]) { h.fill(1.0) }
+///     fn value(&self, x: &[f64]) -> R<f64> {
+///         Ok(0.5 * x.iter().zip(&self.0).map(|(x, a)| (x - a).powi(2)).sum::<f64>())
+///     }
+///     fn gradient(&self, x: &[f64], g: &mut [f64]) -> R<()> {
+///         for i in 0..x.len() { g[i] = x[i] - self.0[i] }
+///         Ok(())
+///     }
+///     fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> R<()> { h.fill(1.0); Ok(()) }
 /// }
 /// /// Σ x_i
 /// struct Sum(usize);
 /// impl SmoothFunction for Sum {
 ///     fn dim(&self) -> usize { self.0 }
 ///     fn hessian_pattern(&self) -> Vec<(usize, usize)> { vec![] }
-///     fn value(&self, x: &[f64]) -> f64 { x.iter().sum() }
-///     fn gradient(&self, _x: &[f64], g: &mut [f64]) { g.fill(1.0) }
-///     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+///     fn value(&self, x: &[f64]) -> R<f64> { Ok(x.iter().sum()) }
+///     fn gradient(&self, _x: &[f64], g: &mut [f64]) -> R<()> { g.fill(1.0); Ok(()) }
+///     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> R<()> { Ok(()) }
 /// }
 /// // Closest point to (1, 2) on the line x + y = 0 is (−½, ½).
 /// let mut p = Problem::new(2).unwrap();
@@ -351,6 +358,7 @@ impl std::fmt::Debug for Minimizer {
 
 pub(crate) enum Failure {
     Restoration(f64, usize),
+    Function(FunctionError),
     Tangled(String),
     NonFinite(&'static str),
 }
@@ -439,19 +447,19 @@ impl Minimizer {
         Ok(())
     }
 
-    fn energy(&mut self, problem: &Problem, x: &[f64]) -> f64 {
+    fn energy(&mut self, problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
         self.counts.energies += 1;
         problem.energy(x)
     }
 
     /// Energy noise level: a few ulps of the sum of |term|.
-    fn energy_noise(problem: &Problem, x: &[f64]) -> f64 {
+    fn energy_noise(problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
         let s: f64 = problem
             .terms()
             .iter()
-            .map(|t| (t.weight * t.function.value(x)).abs())
-            .sum();
-        100.0 * f64::EPSILON * s.max(f64::MIN_POSITIVE)
+            .map(|t| Ok((t.weight * t.value(x)?).abs()))
+            .sum::<Result<f64, FunctionError>>()?;
+        Ok(100.0 * f64::EPSILON * s.max(f64::MIN_POSITIVE))
     }
 
     /// Projects `x` back onto the constraint set: x ← x − M⁻¹Cᵀ(C M⁻¹ Cᵀ)⁺ r, with
@@ -468,26 +476,24 @@ impl Minimizer {
         self.check_shape(problem, x)?;
         self.assembly.update_frames(problem, x);
         let before = x.to_vec();
-        self.restore(problem, x).map_err(|f| {
-            let last = self.state(
-                &before,
-                problem.energy(&before),
-                0,
-                f64::INFINITY,
-                f64::INFINITY,
-                problem,
-            );
-            self.fail(f, 0, last)
-        })
+        match self.restore(problem, x) {
+            Ok(projections) => Ok(projections),
+            Err(f) => {
+                let energy = problem.energy(&before)?;
+                let last = self.state(&before, energy, 0, f64::INFINITY, f64::INFINITY, problem)?;
+                Err(self.fail(f, 0, last))
+            }
+        }
     }
 
     /// c(x) − target − offset into `self.residuals` (the offsets of a continuation).
-    fn shifted_residuals(&mut self, problem: &Problem, x: &[f64]) {
+    fn shifted_residuals(&mut self, problem: &Problem, x: &[f64]) -> Result<(), FunctionError> {
         self.assembly
-            .constraint_residuals(problem, x, &mut self.residuals);
+            .constraint_residuals(problem, x, &mut self.residuals)?;
         for (r, o) in self.residuals.iter_mut().zip(&self.target_offsets) {
             *r -= o;
         }
+        Ok(())
     }
 
     pub(crate) fn restore(&mut self, problem: &Problem, x: &mut [f64]) -> Result<usize, Failure> {
@@ -498,7 +504,8 @@ impl Minimizer {
         let tol = self.settings.constraint_tolerance;
         let mut best = f64::INFINITY;
         for it in 0..=self.settings.max_restorations {
-            self.shifted_residuals(problem, x);
+            self.shifted_residuals(problem, x)
+                .map_err(Failure::Function)?;
             let rel = problem
                 .constraints()
                 .iter()
@@ -517,7 +524,8 @@ impl Minimizer {
             }
             self.counts.gradients += 1;
             self.assembly
-                .constraint_gradients(problem, x, &mut self.cons);
+                .constraint_gradients(problem, x, &mut self.cons)
+                .map_err(Failure::Function)?;
             // Minimum-norm correction in the norm of `restoration_metric` (see there).
             let ones;
             let metric: &[f64] = match self.settings.restoration_metric {
@@ -634,16 +642,16 @@ impl Minimizer {
         step: f64,
         gradient: f64,
         problem: &Problem,
-    ) -> State {
-        State {
+    ) -> Result<State, FunctionError> {
+        Ok(State {
             x: x.to_vec(),
             energy,
             multipliers: self.nu.clone(),
             iteration,
             step,
             gradient,
-            constraint_residual: problem.constraint_residual(x),
-        }
+            constraint_residual: problem.constraint_residual(x)?,
+        })
     }
 
     pub(crate) fn fail(&self, f: Failure, iteration: usize, last: State) -> MinimizeError {
@@ -654,6 +662,11 @@ impl Minimizer {
                 iterations,
                 tolerance: self.settings.constraint_tolerance,
                 last,
+            },
+            Failure::Function(source) => MinimizeError::Function {
+                source,
+                iteration,
+                last: Some(last),
             },
             Failure::Tangled(reason) => MinimizeError::Tangled {
                 iteration,
@@ -689,12 +702,12 @@ impl Minimizer {
         let mut x = x0.to_vec();
         let initial = State {
             x: x.clone(),
-            energy: problem.energy(&x),
+            energy: problem.energy(&x)?,
             multipliers: vec![0.0; self.cons.len()],
             iteration: 0,
             step: f64::INFINITY,
             gradient: f64::INFINITY,
-            constraint_residual: problem.constraint_residual(&x),
+            constraint_residual: problem.constraint_residual(&x)?,
         };
         self.assembly.update_frames(problem, &x);
         // A projection that does not converge, or converges to a folded configuration.
@@ -762,7 +775,10 @@ impl Minimizer {
                 if self.restore(problem, &mut xt).is_err() || problem.check(&xt).is_err() {
                     continue;
                 }
-                let e = self.energy(problem, &xt);
+                // A point where some function cannot be evaluated is no escape.
+                let Ok(e) = self.energy(problem, &xt) else {
+                    continue;
+                };
                 if e.is_finite() && best.as_ref().is_none_or(|(b, _)| e < *b) {
                     best = Some((e, xt));
                 }
@@ -780,7 +796,7 @@ impl Minimizer {
                 step: self.settings.saddle_step,
                 alpha: 1.0,
                 gradient: state.gradient,
-                constraint_residual: problem.constraint_residual(&x),
+                constraint_residual: problem.constraint_residual(&x)?,
                 shift: self.last_shift,
                 factorizations: 0,
                 cg_iterations: 0,
@@ -826,8 +842,17 @@ impl Minimizer {
     ) -> Result<State, MinimizeError> {
         let n = self.assembly.n();
         let mut pg = vec![0.0; n];
-        let mut energy = self.energy(problem, x);
-        let mut last = self.state(x, energy, *iteration, f64::INFINITY, f64::INFINITY, problem);
+        let function_error = |source, iteration, last: Option<State>| MinimizeError::Function {
+            source,
+            iteration,
+            last: last.map(Box::new),
+        };
+        let mut energy = self
+            .energy(problem, x)
+            .map_err(|e| function_error(e, *iteration, None))?;
+        let mut last = self
+            .state(x, energy, *iteration, f64::INFINITY, f64::INFINITY, problem)
+            .map_err(|e| function_error(e, *iteration, None))?;
         if !energy.is_finite() {
             return Err(self.fail(Failure::NonFinite("energy"), *iteration, last));
         }
@@ -841,131 +866,218 @@ impl Minimizer {
             .collect();
         let mut g = std::mem::take(&mut self.g);
         let mut d = std::mem::take(&mut self.d);
-        let result: Result<State, MinimizeError> = loop {
-            if *iteration >= self.settings.max_iterations {
-                break Err(MinimizeError::NotConverged {
-                    iterations: *iteration,
-                    step: last.step,
-                    gradient: last.gradient,
-                    last: Box::new(last),
-                });
-            }
-            *iteration += 1;
-            if self.settings.frame_updates == FrameUpdates::EveryIteration {
-                self.assembly.update_frames(problem, x);
-            }
-            // Gradient, constraint gradients, multipliers, projected gradient.
-            self.counts.gradients += 1;
-            self.assembly.energy_gradient(problem, x, &mut g);
-            self.assembly
-                .constraint_gradients(problem, x, &mut self.cons);
-            self.shifted_residuals(problem, x);
-            if g.iter()
-                .chain(self.cons.iter().flatten())
-                .any(|v| !v.is_finite())
-            {
-                break Err(self.fail(Failure::NonFinite("gradient"), *iteration, last));
-            }
-            let mut nu = std::mem::take(&mut self.nu);
-            self.multipliers(&g, &mut nu, &mut pg);
-            self.nu = nu;
-            let gradient = norm_inf(&pg);
-            // Hessian of the Lagrangian and inertia control.
-            self.counts.hessians += 1;
-            let nu = self.nu.clone();
-            let mut hv = std::mem::take(&mut self.h_values);
-            self.assembly
-                .lagrangian_hessian(problem, x, &nu, convexified, &mut hv);
-            self.h_values = hv;
-            let step_convexified = convexified;
-            if self.h_values.iter().any(|v| !v.is_finite()) {
-                break Err(self.fail(Failure::NonFinite("Hessian"), *iteration, last));
-            }
-            let mut kind = StepKind::Newton;
-            let mut info = None;
-            let mut shift = 0.0;
-            let mut factorizations = 0;
-            let mut above = 0.0;
+        let newton = || -> Result<State, MinimizeError> {
             loop {
-                match self.factor_with_shift(above) {
-                    Ok((s, tries)) => {
-                        shift = s;
-                        factorizations += tries;
-                        self.factor_convexified = step_convexified;
-                    }
-                    Err((s, reason)) => {
-                        kind = StepKind::Gradient;
-                        if gradient_alpha == 0.0 {
-                            return Err(MinimizeError::Factorization {
-                                iteration: *iteration,
-                                shift: s,
-                                reason,
-                                last: Box::new(last),
-                            });
+                if *iteration >= self.settings.max_iterations {
+                    return Err(MinimizeError::NotConverged {
+                        iterations: *iteration,
+                        step: last.step,
+                        gradient: last.gradient,
+                        last: Box::new(last),
+                    });
+                }
+                *iteration += 1;
+                if self.settings.frame_updates == FrameUpdates::EveryIteration {
+                    self.assembly.update_frames(problem, x);
+                }
+                // Gradient, constraint gradients, multipliers, projected gradient.
+                self.counts.gradients += 1;
+                let evaluated = self
+                    .assembly
+                    .energy_gradient(problem, x, &mut g)
+                    .and_then(|()| {
+                        self.assembly
+                            .constraint_gradients(problem, x, &mut self.cons)
+                    })
+                    .and_then(|()| self.shifted_residuals(problem, x));
+                if let Err(e) = evaluated {
+                    return Err(self.fail(Failure::Function(e), *iteration, last));
+                }
+                if g.iter()
+                    .chain(self.cons.iter().flatten())
+                    .any(|v| !v.is_finite())
+                {
+                    return Err(self.fail(Failure::NonFinite("gradient"), *iteration, last));
+                }
+                let mut nu = std::mem::take(&mut self.nu);
+                self.multipliers(&g, &mut nu, &mut pg);
+                self.nu = nu;
+                let gradient = norm_inf(&pg);
+                // Hessian of the Lagrangian and inertia control.
+                self.counts.hessians += 1;
+                let nu = self.nu.clone();
+                let mut hv = std::mem::take(&mut self.h_values);
+                let filled =
+                    self.assembly
+                        .lagrangian_hessian(problem, x, &nu, convexified, &mut hv);
+                self.h_values = hv;
+                if let Err(e) = filled {
+                    return Err(self.fail(Failure::Function(e), *iteration, last));
+                }
+                let step_convexified = convexified;
+                if self.h_values.iter().any(|v| !v.is_finite()) {
+                    return Err(self.fail(Failure::NonFinite("Hessian"), *iteration, last));
+                }
+                let mut kind = StepKind::Newton;
+                let mut info = None;
+                let mut shift = 0.0;
+                let mut factorizations = 0;
+                let mut above = 0.0;
+                loop {
+                    match self.factor_with_shift(above) {
+                        Ok((s, tries)) => {
+                            shift = s;
+                            factorizations += tries;
+                            self.factor_convexified = step_convexified;
                         }
+                        Err((s, reason)) => {
+                            kind = StepKind::Gradient;
+                            if gradient_alpha == 0.0 {
+                                return Err(MinimizeError::Factorization {
+                                    iteration: *iteration,
+                                    shift: s,
+                                    reason,
+                                    last: Box::new(last),
+                                });
+                            }
+                            break;
+                        }
+                    }
+                    self.factor_x = x.clone();
+                    self.bordered.prepare(&mut self.factor, &self.cons);
+                    self.counts.solves += self.cons.len();
+                    let s = self.ppcg.step(
+                        &self.assembly.pattern,
+                        &self.h_values,
+                        &mut self.factor,
+                        &mut self.bordered,
+                        &self.cons,
+                        &g,
+                        &self.residuals,
+                        self.settings.max_cg_iterations,
+                        self.settings.cg_tolerance,
+                        1e-12 * (1.0 + norm_inf(x)),
+                        &c_slack,
+                        &mut d,
+                    );
+                    self.counts.solves += 2 + s.cg_iterations;
+                    info = Some(s);
+                    if s.reliable {
                         break;
                     }
+                    // The factor was too close to singular along a constraint direction
+                    // for the bordered solve (cancellation): raise the shift.
+                    above = shift.max(f64::MIN_POSITIVE);
                 }
-                self.factor_x = x.clone();
-                self.bordered.prepare(&mut self.factor, &self.cons);
-                self.counts.solves += self.cons.len();
-                let s = self.ppcg.step(
-                    &self.assembly.pattern,
-                    &self.h_values,
-                    &mut self.factor,
-                    &mut self.bordered,
-                    &self.cons,
-                    &g,
-                    &self.residuals,
-                    self.settings.max_cg_iterations,
-                    self.settings.cg_tolerance,
-                    1e-12 * (1.0 + norm_inf(x)),
-                    &c_slack,
-                    &mut d,
-                );
-                self.counts.solves += 2 + s.cg_iterations;
-                info = Some(s);
-                if s.reliable {
-                    break;
+                // Convex enough for the exact Hessian from the next iteration on.
+                if step_convexified && kind == StepKind::Newton && shift == 0.0 {
+                    convexified = false;
                 }
-                // The factor was too close to singular along a constraint direction
-                // for the bordered solve (cancellation): raise the shift.
-                above = shift.max(f64::MIN_POSITIVE);
-            }
-            // Convex enough for the exact Hessian from the next iteration on.
-            if step_convexified && kind == StepKind::Newton && shift == 0.0 {
-                convexified = false;
-            }
-            let newton_step = if kind == StepKind::Newton && d.iter().all(|v| v.is_finite()) {
-                norm_inf(&d)
-            } else {
-                f64::NAN
-            };
-            // Converged: the paper's step criterion, and a small projected gradient, or one whose
-            // first-order decrease along the step is below the energy's rounding noise (the
-            // gradient of a stiff solid can stay above an absolute tolerance at a point where no
-            // step can lower the energy measurably; the stiff cases at t/R = 1e-3).
-            let at_rounding_floor =
-                newton_step.is_finite() && dot(&pg, &d).abs() <= Self::energy_noise(problem, x);
-            if newton_step <= self.settings.step_tolerance
-                && (gradient <= self.settings.gradient_tolerance || at_rounding_floor)
-            {
-                // Converged: take the (tiny) final step and stop.
-                let mut xt = x.clone();
-                self.assembly.axpy_full(&mut xt, 1.0, &d);
-                if self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok() {
-                    let et = self.energy(problem, &xt);
-                    if et.is_finite() && et <= energy + Self::energy_noise(problem, x) {
-                        *x = xt;
-                        energy = et;
+                let newton_step = if kind == StepKind::Newton && d.iter().all(|v| v.is_finite()) {
+                    norm_inf(&d)
+                } else {
+                    f64::NAN
+                };
+                // Converged: the paper's step criterion, and a small projected gradient, or one whose
+                // first-order decrease along the step is below the energy's rounding noise (the
+                // gradient of a stiff solid can stay above an absolute tolerance at a point where no
+                // step can lower the energy measurably; the stiff cases at t/R = 1e-3).
+                let noise = if newton_step.is_finite() {
+                    match Self::energy_noise(problem, x) {
+                        Ok(noise) => noise,
+                        Err(e) => return Err(self.fail(Failure::Function(e), *iteration, last)),
+                    }
+                } else {
+                    f64::NAN
+                };
+                let at_rounding_floor = newton_step.is_finite() && dot(&pg, &d).abs() <= noise;
+                if newton_step <= self.settings.step_tolerance
+                    && (gradient <= self.settings.gradient_tolerance || at_rounding_floor)
+                {
+                    // Converged: take the (tiny) final step and stop.
+                    let mut xt = x.clone();
+                    self.assembly.axpy_full(&mut xt, 1.0, &d);
+                    if self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok() {
+                        // Not taken where some function cannot be evaluated.
+                        if let Ok(et) = self.energy(problem, &xt) {
+                            if et.is_finite() && et <= energy + noise {
+                                *x = xt;
+                                energy = et;
+                            }
+                        }
+                    }
+                    let state =
+                        self.state(x, energy, *iteration, newton_step, gradient, problem)?;
+                    let rec = self.record(
+                        &state,
+                        newton_step,
+                        newton_step,
+                        1.0,
+                        shift,
+                        factorizations,
+                        info,
+                        kind,
+                        step_convexified,
+                        start,
+                    );
+                    observer(&rec);
+                    history.push(rec);
+                    return Ok(state);
+                }
+                // The energy's slope along d on the constraint manifold is the
+                // Lagrangian's, pgᵀd (the constraint-correction part of d is restoration).
+                if kind == StepKind::Newton && !(dot(&pg, &d) < 0.0) {
+                    kind = StepKind::Gradient;
+                }
+                // Line search (Newton, else projected gradient).
+                let mut accepted = None;
+                if kind == StepKind::Newton {
+                    accepted = self.line_search(problem, x, energy, &pg, &d, 1.0, true)?;
+                    if accepted.is_none() {
+                        kind = StepKind::Gradient;
                     }
                 }
-                let state = self.state(x, energy, *iteration, newton_step, gradient, problem);
+                if kind == StepKind::Gradient {
+                    for (di, pgi) in d.iter_mut().zip(&pg) {
+                        *di = -pgi;
+                    }
+                    for (di, w) in d.iter_mut().zip(&self.assembly.metric) {
+                        *di /= w;
+                    }
+                    // After a failed gradient search, start the next one afresh (a zero start would
+                    // "accept" a zero step forever).
+                    let alpha0 = if gradient_alpha > 0.0 {
+                        (gradient_alpha * 4.0).min(1e6)
+                    } else {
+                        1.0
+                    };
+                    accepted = self.line_search(problem, x, energy, &pg, &d, alpha0, false)?;
+                    gradient_alpha = accepted
+                        .as_ref()
+                        .map_or(0.0, |a: &(f64, Vec<f64>, f64)| a.0);
+                }
+                let Some((alpha, xt, et)) = accepted else {
+                    stalls += 1;
+                    if stalls >= 2 {
+                        return Err(MinimizeError::NotConverged {
+                            iterations: *iteration,
+                            step: newton_step,
+                            gradient,
+                            last: Box::new(last),
+                        });
+                    }
+                    continue;
+                };
+                stalls = 0;
+                let step = alpha * norm_inf(&d);
+                *x = xt;
+                energy = et;
+                let state = self.state(x, energy, *iteration, newton_step, gradient, problem)?;
                 let rec = self.record(
                     &state,
                     newton_step,
-                    newton_step,
-                    1.0,
+                    step,
+                    alpha,
                     shift,
                     factorizations,
                     info,
@@ -975,73 +1087,10 @@ impl Minimizer {
                 );
                 observer(&rec);
                 history.push(rec);
-                break Ok(state);
+                last = state;
             }
-            // The energy's slope along d on the constraint manifold is the
-            // Lagrangian's, pgᵀd (the constraint-correction part of d is restoration).
-            if kind == StepKind::Newton && !(dot(&pg, &d) < 0.0) {
-                kind = StepKind::Gradient;
-            }
-            // Line search (Newton, else projected gradient).
-            let mut accepted = None;
-            if kind == StepKind::Newton {
-                accepted = self.line_search(problem, x, energy, &pg, &d, 1.0, true)?;
-                if accepted.is_none() {
-                    kind = StepKind::Gradient;
-                }
-            }
-            if kind == StepKind::Gradient {
-                for (di, pgi) in d.iter_mut().zip(&pg) {
-                    *di = -pgi;
-                }
-                for (di, w) in d.iter_mut().zip(&self.assembly.metric) {
-                    *di /= w;
-                }
-                // After a failed gradient search, start the next one afresh (a zero start would
-                // "accept" a zero step forever).
-                let alpha0 = if gradient_alpha > 0.0 {
-                    (gradient_alpha * 4.0).min(1e6)
-                } else {
-                    1.0
-                };
-                accepted = self.line_search(problem, x, energy, &pg, &d, alpha0, false)?;
-                gradient_alpha = accepted
-                    .as_ref()
-                    .map_or(0.0, |a: &(f64, Vec<f64>, f64)| a.0);
-            }
-            let Some((alpha, xt, et)) = accepted else {
-                stalls += 1;
-                if stalls >= 2 {
-                    break Err(MinimizeError::NotConverged {
-                        iterations: *iteration,
-                        step: newton_step,
-                        gradient,
-                        last: Box::new(last),
-                    });
-                }
-                continue;
-            };
-            stalls = 0;
-            let step = alpha * norm_inf(&d);
-            *x = xt;
-            energy = et;
-            let state = self.state(x, energy, *iteration, newton_step, gradient, problem);
-            let rec = self.record(
-                &state,
-                newton_step,
-                step,
-                alpha,
-                shift,
-                factorizations,
-                info,
-                kind,
-                step_convexified,
-                start,
-            );
-            observer(&rec);
-            history.push(rec);
-            last = state;
         };
+        let result = newton();
         self.g = g;
         self.d = d;
         result
@@ -1101,7 +1150,7 @@ impl Minimizer {
         let dmax = norm_inf(d);
         let mut alpha = alpha0.min(self.settings.max_step / dmax.max(f64::MIN_POSITIVE));
         let noise = if tolerate_noise {
-            Self::energy_noise(problem, x)
+            Self::energy_noise(problem, x)?
         } else {
             0.0
         };
@@ -1110,9 +1159,12 @@ impl Minimizer {
             self.assembly.axpy_full(&mut xt, alpha, d);
             let ok = self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok();
             if ok {
-                let et = self.energy(problem, &xt);
-                if et.is_finite() && et <= energy + self.settings.armijo * alpha * slope + noise {
-                    return Ok(Some((alpha, xt, et)));
+                // A trial point where some function cannot be evaluated is rejected.
+                if let Ok(et) = self.energy(problem, &xt) {
+                    if et.is_finite() && et <= energy + self.settings.armijo * alpha * slope + noise
+                    {
+                        return Ok(Some((alpha, xt, et)));
+                    }
                 }
             }
             alpha *= 0.5;

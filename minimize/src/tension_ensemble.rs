@@ -196,7 +196,7 @@ impl TensionProblem {
     /// The report of the state `s` (its coordinates and multipliers).
     pub fn report(&self, s: &State) -> Result<TensionReport, MinimizeError> {
         let vesicle = self.vesicle.report(&s.x)?;
-        let fluid_area = self.problem().terms()[self.term].function.value(&s.x);
+        let fluid_area = self.problem().terms()[self.term].value(&s.x)?;
         let area = fluid_area / (1.0 - vesicle.solid_area_fraction);
         let a = area / self.reference_area;
         let nu_v = s
@@ -286,14 +286,14 @@ pub(crate) fn fluid_area_multiplier(
     let mut g = vec![0.0; 3 * n];
     let mut rhs = DVector::zeros(fluid.len());
     for term in problem.terms() {
-        term.function.gradient(x, &mut g);
+        term.gradient(x, &mut g)?;
         rhs -= term.weight * project(&g);
     }
     // The constraints seen by the fluid (the solid area is not), each column scaled to unit norm.
     let mut columns = Vec::new();
     let mut fluid_column = None;
     for (k, c) in problem.constraints().iter().enumerate() {
-        c.function.gradient(x, &mut g);
+        c.gradient(x, &mut g)?;
         let col = project(&g);
         let norm = col.norm();
         if norm > 0.0 && norm.is_finite() {

@@ -37,7 +37,7 @@ use mesh::{Region, Surface, VertexClass};
 use nalgebra::Vector3;
 
 use crate::error::MinimizeError;
-use crate::function::SmoothFunction;
+use crate::function::{EvaluationError, FunctionError, SmoothFunction};
 use crate::gauge::{rigid_body_constraints, rigid_body_gauge};
 use crate::problem::{Problem, StepFrames};
 
@@ -506,11 +506,9 @@ impl StepFrames for NormalFrames {
     }
 }
 
-fn elastic_err(e: elastic::ElasticError) -> MinimizeError {
-    MinimizeError::BadFunction {
-        name: "elastic".into(),
-        reason: e.to_string(),
-    }
+/// An `elastic` error of the term `name`, typed ([`MinimizeError::Function`]).
+fn elastic_err(name: &str) -> impl FnOnce(elastic::ElasticError) -> MinimizeError + '_ {
+    move |e| FunctionError::new(name, e).into()
 }
 
 /// An [`elastic::Functional`] seen as a [`SmoothFunction`] over the 3n coordinates.
@@ -522,8 +520,8 @@ pub struct ElasticFunction {
 impl ElasticFunction {
     /// Wraps `inner`, computing its Hessian pattern once.
     pub fn new(inner: Arc<dyn Functional>) -> Result<Self, MinimizeError> {
-        let pattern =
-            HessianPattern::new(inner.n_vertices(), &[inner.as_ref()]).map_err(elastic_err)?;
+        let pattern = HessianPattern::new(inner.n_vertices(), &[inner.as_ref()])
+            .map_err(elastic_err(inner.name()))?;
         Ok(Self { inner, pattern })
     }
 }
@@ -539,20 +537,19 @@ impl SmoothFunction for ElasticFunction {
             .flat_map(|c| ri[cp[c]..cp[c + 1]].iter().map(move |&r| (r, c)))
             .collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.inner.value(x).unwrap_or(f64::NAN)
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok(self.inner.value(x)?)
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
-        if self.inner.add_gradient(x, 1.0, g).is_err() {
-            g.fill(f64::NAN);
-        }
+        self.inner.add_gradient(x, 1.0, g)?;
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
-        self.fill_hessian(x, None, false, h);
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
+        self.fill_hessian(x, None, false, h)
     }
-    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) {
-        self.fill_hessian(x, None, true, h);
+    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
+        self.fill_hessian(x, None, true, h)
     }
     fn hessian_elements(&self) -> Option<Vec<Vec<u32>>> {
         let mut stencils = elastic::Stencils::new();
@@ -563,32 +560,44 @@ impl SmoothFunction for ElasticFunction {
                 .collect(),
         )
     }
-    fn weighted_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
-        self.fill_hessian(x, Some(weights), false, h);
+    fn weighted_hessian_values(
+        &self,
+        x: &[f64],
+        weights: &[f64],
+        h: &mut [f64],
+    ) -> Result<(), EvaluationError> {
+        self.fill_hessian(x, Some(weights), false, h)
     }
-    fn weighted_convexified_hessian_values(&self, x: &[f64], weights: &[f64], h: &mut [f64]) {
-        self.fill_hessian(x, Some(weights), true, h);
+    fn weighted_convexified_hessian_values(
+        &self,
+        x: &[f64],
+        weights: &[f64],
+        h: &mut [f64],
+    ) -> Result<(), EvaluationError> {
+        self.fill_hessian(x, Some(weights), true, h)
     }
 }
 
 impl ElasticFunction {
-    /// The (weighted, convexified) Hessian values; NaN everywhere if the functional fails.
-    fn fill_hessian(&self, x: &[f64], weights: Option<&[f64]>, convexified: bool, h: &mut [f64]) {
+    /// The (weighted, convexified) Hessian values, or the functional's error.
+    fn fill_hessian(
+        &self,
+        x: &[f64],
+        weights: Option<&[f64]>,
+        convexified: bool,
+        h: &mut [f64],
+    ) -> Result<(), EvaluationError> {
         h.fill(0.0);
-        let sink = match weights {
-            Some(w) => self.pattern.weighted_sink(0, 1.0, w, h),
-            None => self.pattern.sink(0, 1.0, h),
+        let mut sink = match weights {
+            Some(w) => self.pattern.weighted_sink(0, 1.0, w, h)?,
+            None => self.pattern.sink(0, 1.0, h)?,
         };
-        let ok = sink.and_then(|mut sink| {
-            if convexified {
-                self.inner.add_convexified_hessian(x, &mut sink)
-            } else {
-                self.inner.add_hessian(x, &mut sink)
-            }
-        });
-        if ok.is_err() {
-            h.fill(f64::NAN);
+        if convexified {
+            self.inner.add_convexified_hessian(x, &mut sink)?;
+        } else {
+            self.inner.add_hessian(x, &mut sink)?;
         }
+        Ok(())
     }
 }
 
@@ -628,13 +637,16 @@ impl SmoothFunction for FoldGuard {
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
         Vec::new()
     }
-    fn value(&self, _x: &[f64]) -> f64 {
-        0.0
+    fn value(&self, _x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok(0.0)
     }
-    fn gradient(&self, _x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, _x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> Result<(), EvaluationError> {
+        Ok(())
+    }
     fn check(&self, x: &[f64]) -> Result<(), String> {
         for (f, _) in self.triangles.iter().enumerate() {
             let n = self.normal(x, f);
@@ -763,7 +775,7 @@ impl VesicleProblem {
         let mut problem = Problem::new(dim)?;
         let bending = Arc::new(
             BendingEnergy::new(p.bending, p.bending_modulus, n, surface.triangles())
-                .map_err(elastic_err)?,
+                .map_err(elastic_err("bending"))?,
         );
         problem.add_term(
             "bending",
@@ -783,7 +795,7 @@ impl VesicleProblem {
                     &solid,
                     &flatten(reference),
                 )
-                .map_err(elastic_err)?,
+                .map_err(elastic_err("strain"))?,
             );
             let idx = problem.add_term(
                 "strain",
@@ -792,8 +804,8 @@ impl VesicleProblem {
             )?;
             strain = Some((idx, s));
             let ref_flat = flatten(reference);
-            let a = FacetArea::new("solid_area", n, &solid).map_err(elastic_err)?;
-            let a_ref = a.value(&ref_flat).map_err(elastic_err)?;
+            let a = FacetArea::new("solid_area", n, &solid).map_err(elastic_err("solid_area"))?;
+            let a_ref = a.value(&ref_flat).map_err(elastic_err("solid_area"))?;
             area_indices.push(problem.add_constraint(
                 "solid_area",
                 Box::new(ElasticFunction::new(Arc::new(a))?),
@@ -802,14 +814,14 @@ impl VesicleProblem {
             if p.line_tension != 0.0 {
                 let line = Arc::new(
                     LineEnergy::new(p.line_tension, n, surface.topology().boundary_edges())
-                        .map_err(elastic_err)?,
+                        .map_err(elastic_err("line"))?,
                 );
                 problem.add_term("line", Box::new(ElasticFunction::new(line)?), 1.0)?;
             }
             a_ref
         };
-        let fa = FacetArea::new("fluid_area", n, &fluid).map_err(elastic_err)?;
-        let fluid_area = fa.value(&x).map_err(elastic_err)?;
+        let fa = FacetArea::new("fluid_area", n, &fluid).map_err(elastic_err("fluid_area"))?;
+        let fluid_area = fa.value(&x).map_err(elastic_err("fluid_area"))?;
         let fa = Box::new(ElasticFunction::new(Arc::new(fa))?);
         let fluid_tension = match fluid_tension {
             Some(tension) => Some(problem.add_term("fluid tension", fa, tension)?),
@@ -819,7 +831,7 @@ impl VesicleProblem {
             }
         };
         let total_area = solid_ref_area + fluid_area;
-        let volume = EnclosedVolume::new(n, surface.triangles()).map_err(elastic_err)?;
+        let volume = EnclosedVolume::new(n, surface.triangles()).map_err(elastic_err("volume"))?;
         let v_target = reduced_volume * total_area.powf(1.5) / (36.0 * PI).sqrt();
         let volume_index = problem.add_constraint(
             "volume",
@@ -1130,7 +1142,7 @@ impl VesicleProblem {
         let mut per_vertex = vec![0.0; n];
         self.bending
             .vertex_energies(x, &mut per_vertex)
-            .map_err(elastic_err)?;
+            .map_err(elastic_err("bending"))?;
         let classes = self.surface.vertex_classes();
         let (mut fluid, mut solid) = (0.0, 0.0);
         for (e, c) in per_vertex.iter().zip(classes) {
@@ -1145,7 +1157,7 @@ impl VesicleProblem {
         }
         let strain = match &self.strain {
             Some((idx, s)) => {
-                self.problem.terms()[*idx].weight * s.value(x).map_err(elastic_err)?
+                self.problem.terms()[*idx].weight * s.value(x).map_err(elastic_err("strain"))?
             }
             None => 0.0,
         };
@@ -1166,11 +1178,11 @@ impl VesicleProblem {
             .sum();
         // The elastic energy E: in the tension ensemble, all terms but τ·A_fluid.
         let energy = match self.fluid_tension {
-            None => self.problem.energy(x),
+            None => self.problem.energy(x)?,
             Some(k) => (self.problem.terms().iter().enumerate())
                 .filter(|(i, _)| *i != k)
-                .map(|(_, t)| t.weight * t.function.value(x))
-                .sum(),
+                .map(|(_, t)| Ok(t.weight * t.value(x)?))
+                .sum::<Result<f64, FunctionError>>()?,
         };
         Ok(VesicleReport {
             energy_over_8pi_b: energy / eight_pi_b,

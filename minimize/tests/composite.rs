@@ -200,7 +200,7 @@ fn branch_tension_equals_the_fluid_area_multiplier() {
     assert_eq!(r.problem.fluid_area_target(), before.0);
     assert_eq!(r.outcome.state.energy, before.1);
     assert_eq!(r.outcome.state.x, before.2);
-    assert_eq!(r.problem.problem.energy(&before.2), before.1);
+    assert_eq!(r.problem.problem.energy(&before.2).unwrap(), before.1);
     // A step outside (0, 0.01] is a typed error naming the field.
     for h in [0.0, -1e-4, 0.5, f64::NAN] {
         let e = r
@@ -234,7 +234,16 @@ fn a_failed_convexified_first_attempt_runs_again_with_the_exact_volume_stage() {
         .exact_fallback
         .as_deref()
         .expect("the first attempt failed");
-    assert!(why.contains("Young modulus continuation stuck"), "{why}");
+    assert!(
+        matches!(
+            why,
+            minimize::MinimizeError::ContinuationFailed {
+                stage: "Young modulus",
+                ..
+            }
+        ),
+        "{why}"
+    );
     assert_eq!(volume_stages, 2, "two attempts, one volume stage each");
     assert_converged_minimum(&r, 0.08, 0.1, "after the fallback");
     // The default protocol needs no fallback on this mesh.

@@ -4,7 +4,8 @@ mod common;
 
 use common::*;
 use minimize::{
-    rigid_body_gauge, MinimizeError, Minimizer, Problem, Settings, SmoothFunction, StepKind,
+    rigid_body_gauge, EvaluationError, MinimizeError, Minimizer, Problem, Settings, SmoothFunction,
+    StepKind,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -286,7 +287,7 @@ fn icosahedron_spring_network_with_volume_reaches_rigid_minimum() {
         dim,
         faces: faces.clone(),
     };
-    let v0 = volume.value(&x_reg);
+    let v0 = volume.value(&x_reg).unwrap();
     // Regular icosahedron volume (5/12)(3 + √5) a³.
     let v_exact = 5.0 / 12.0 * (3.0 + 5f64.sqrt()) * rest.powi(3);
     assert!((v0 - v_exact).abs() < 1e-12 * v_exact);
@@ -438,13 +439,16 @@ fn failures_are_typed_errors_with_last_state() {
         fn hessian_pattern(&self) -> Vec<(usize, usize)> {
             vec![]
         }
-        fn value(&self, _x: &[f64]) -> f64 {
-            f64::NAN
+        fn value(&self, _x: &[f64]) -> Result<f64, EvaluationError> {
+            Ok(f64::NAN)
         }
-        fn gradient(&self, _x: &[f64], g: &mut [f64]) {
-            g.fill(f64::NAN)
+        fn gradient(&self, _x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
+            g.fill(f64::NAN);
+            Ok(())
         }
-        fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+        fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> Result<(), EvaluationError> {
+            Ok(())
+        }
     }
     let mut p2 = Problem::new(2).unwrap();
     p2.add_term("nan", Box::new(NanEnergy), 1.0).unwrap();
@@ -463,15 +467,17 @@ fn failures_are_typed_errors_with_last_state() {
         fn hessian_pattern(&self) -> Vec<(usize, usize)> {
             vec![(0, 0), (1, 1)]
         }
-        fn value(&self, x: &[f64]) -> f64 {
-            x[0] * x[0] + x[1] * x[1]
+        fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+            Ok(x[0] * x[0] + x[1] * x[1])
         }
-        fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
             g[0] = 2.0 * x[0];
             g[1] = 2.0 * x[1];
+            Ok(())
         }
-        fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
-            h.fill(2.0)
+        fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
+            h.fill(2.0);
+            Ok(())
         }
         fn check(&self, x: &[f64]) -> Result<(), String> {
             if x[0] < 0.0 {

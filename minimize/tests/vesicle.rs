@@ -21,10 +21,10 @@ fn elastic_adapter_matches_finite_differences() {
     let f = ElasticFunction::new(Arc::new(b)).unwrap();
     let n = f.dim();
     let mut g = vec![0.0; n];
-    f.gradient(&x, &mut g);
+    f.gradient(&x, &mut g).unwrap();
     let pattern = f.hessian_pattern();
     let mut h = vec![0.0; pattern.len()];
-    f.hessian_values(&x, &mut h);
+    f.hessian_values(&x, &mut h).unwrap();
     let mut dense = vec![0.0; n * n];
     for (&(i, j), v) in pattern.iter().zip(&h) {
         dense[i * n + j] += v;
@@ -37,15 +37,15 @@ fn elastic_adapter_matches_finite_differences() {
         let (mut xp, mut xm) = (x.clone(), x.clone());
         xp[i] += eps;
         xm[i] -= eps;
-        let fd = (f.value(&xp) - f.value(&xm)) / (2.0 * eps);
+        let fd = (f.value(&xp).unwrap() - f.value(&xm).unwrap()) / (2.0 * eps);
         assert!(
             (fd - g[i]).abs() < 1e-6 * (1.0 + g[i].abs()),
             "gradient {i}: {fd} vs {}",
             g[i]
         );
         let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
-        f.gradient(&xp, &mut gp);
-        f.gradient(&xm, &mut gm);
+        f.gradient(&xp, &mut gp).unwrap();
+        f.gradient(&xm, &mut gm).unwrap();
         for j in 0..n {
             let fd = (gp[j] - gm[j]) / (2.0 * eps);
             assert!(

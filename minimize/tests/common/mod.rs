@@ -1,7 +1,7 @@
 //! Synthetic problems with known answers, shared by the integration tests.
 #![allow(dead_code)]
 
-use minimize::SmoothFunction;
+use minimize::{EvaluationError, SmoothFunction};
 
 /// ½ xᵀAx − bᵀx with A given by lower-triangle triplets.
 pub struct Quadratic {
@@ -40,21 +40,25 @@ impl SmoothFunction for Quadratic {
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
         self.entries.iter().map(|&(i, j, _)| (i, j)).collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        let ax = self.matvec(x);
-        0.5 * ax.iter().zip(x).map(|(a, x)| a * x).sum::<f64>()
-            - self.b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            let ax = self.matvec(x);
+            0.5 * ax.iter().zip(x).map(|(a, x)| a * x).sum::<f64>()
+                - self.b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>()
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         let ax = self.matvec(x);
         for i in 0..self.n {
             g[i] = ax[i] - self.b[i];
         }
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         for (h, e) in h.iter_mut().zip(&self.entries) {
             *h = e.2;
         }
+        Ok(())
     }
 }
 
@@ -68,13 +72,16 @@ impl SmoothFunction for Linear {
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
         Vec::new()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.0.iter().zip(x).map(|(a, x)| a * x).sum()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok(self.0.iter().zip(x).map(|(a, x)| a * x).sum())
     }
-    fn gradient(&self, _x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, _x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.copy_from_slice(&self.0);
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) {}
+    fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> Result<(), EvaluationError> {
+        Ok(())
+    }
 }
 
 /// Σ x_i² (a sphere constraint).
@@ -87,16 +94,18 @@ impl SmoothFunction for SquaredNorm {
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
         (0..self.0).map(|i| (i, i)).collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        x.iter().map(|v| v * v).sum()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok(x.iter().map(|v| v * v).sum())
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         for i in 0..self.0 {
             g[i] = 2.0 * x[i];
         }
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         h.fill(2.0);
+        Ok(())
     }
 }
 
@@ -112,28 +121,32 @@ impl SmoothFunction for ExtendedRosenbrock {
             .flat_map(|k| [(2 * k, 2 * k), (2 * k + 1, 2 * k), (2 * k + 1, 2 * k + 1)])
             .collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        (0..self.0 / 2)
-            .map(|k| {
-                let (a, b) = (x[2 * k], x[2 * k + 1]);
-                100.0 * (b - a * a).powi(2) + (1.0 - a).powi(2)
-            })
-            .sum()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            (0..self.0 / 2)
+                .map(|k| {
+                    let (a, b) = (x[2 * k], x[2 * k + 1]);
+                    100.0 * (b - a * a).powi(2) + (1.0 - a).powi(2)
+                })
+                .sum()
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         for k in 0..self.0 / 2 {
             let (a, b) = (x[2 * k], x[2 * k + 1]);
             g[2 * k] = -400.0 * a * (b - a * a) - 2.0 * (1.0 - a);
             g[2 * k + 1] = 200.0 * (b - a * a);
         }
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         for k in 0..self.0 / 2 {
             let (a, b) = (x[2 * k], x[2 * k + 1]);
             h[3 * k] = 1200.0 * a * a - 400.0 * b + 2.0;
             h[3 * k + 1] = -400.0 * a;
             h[3 * k + 2] = 200.0;
         }
+        Ok(())
     }
 }
 
@@ -159,16 +172,18 @@ impl SmoothFunction for PolygonSprings {
             })
             .collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        let n = self.0;
-        (0..n)
-            .map(|i| {
-                let j = (i + 1) % n;
-                (x[2 * j] - x[2 * i]).powi(2) + (x[2 * j + 1] - x[2 * i + 1]).powi(2)
-            })
-            .sum()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            let n = self.0;
+            (0..n)
+                .map(|i| {
+                    let j = (i + 1) % n;
+                    (x[2 * j] - x[2 * i]).powi(2) + (x[2 * j + 1] - x[2 * i + 1]).powi(2)
+                })
+                .sum()
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
         let n = self.0;
         for i in 0..n {
@@ -179,13 +194,15 @@ impl SmoothFunction for PolygonSprings {
                 g[2 * i + c] -= 2.0 * d;
             }
         }
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         for k in 0..h.len() / 3 {
             h[3 * k] = 2.0;
             h[3 * k + 1] = 2.0;
             h[3 * k + 2] = -2.0;
         }
+        Ok(())
     }
 }
 
@@ -205,16 +222,18 @@ impl SmoothFunction for PolygonArea {
             })
             .collect()
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        let n = self.0;
-        0.5 * (0..n)
-            .map(|i| {
-                let j = (i + 1) % n;
-                x[2 * i] * x[2 * j + 1] - x[2 * j] * x[2 * i + 1]
-            })
-            .sum::<f64>()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            let n = self.0;
+            0.5 * (0..n)
+                .map(|i| {
+                    let j = (i + 1) % n;
+                    x[2 * i] * x[2 * j + 1] - x[2 * j] * x[2 * i + 1]
+                })
+                .sum::<f64>()
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
         let n = self.0;
         for i in 0..n {
@@ -224,12 +243,14 @@ impl SmoothFunction for PolygonArea {
             g[2 * j] -= 0.5 * x[2 * i + 1];
             g[2 * i + 1] -= 0.5 * x[2 * j];
         }
+        Ok(())
     }
-    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, _x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         for k in 0..h.len() / 2 {
             h[2 * k] = 0.5;
             h[2 * k + 1] = -0.5;
         }
+        Ok(())
     }
 }
 
@@ -277,19 +298,21 @@ impl SmoothFunction for SpringNetwork {
         }
         p
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.edges
-            .iter()
-            .map(|&(a, b)| {
-                let l = (0..3)
-                    .map(|c| (x[3 * b + c] - x[3 * a + c]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                (l - self.rest).powi(2)
-            })
-            .sum()
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            self.edges
+                .iter()
+                .map(|&(a, b)| {
+                    let l = (0..3)
+                        .map(|c| (x[3 * b + c] - x[3 * a + c]).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    (l - self.rest).powi(2)
+                })
+                .sum()
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
         for &(a, b) in &self.edges {
             let d: Vec<f64> = (0..3).map(|c| x[3 * b + c] - x[3 * a + c]).collect();
@@ -300,8 +323,9 @@ impl SmoothFunction for SpringNetwork {
                 g[3 * a + c] -= f * d[c];
             }
         }
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         let mut k = 0;
         for &(a, b) in &self.edges {
             let d: Vec<f64> = (0..3).map(|c| x[3 * b + c] - x[3 * a + c]).collect();
@@ -323,6 +347,7 @@ impl SmoothFunction for SpringNetwork {
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -356,20 +381,22 @@ impl SmoothFunction for EnclosedVolume {
         }
         p
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.faces
-            .iter()
-            .map(|f| {
-                let p = |k: usize| [x[3 * f[k]], x[3 * f[k] + 1], x[3 * f[k] + 2]];
-                let (a, b, c) = (p(0), p(1), p(2));
-                a[0] * (b[1] * c[2] - b[2] * c[1])
-                    + a[1] * (b[2] * c[0] - b[0] * c[2])
-                    + a[2] * (b[0] * c[1] - b[1] * c[0])
-            })
-            .sum::<f64>()
-            / 6.0
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            self.faces
+                .iter()
+                .map(|f| {
+                    let p = |k: usize| [x[3 * f[k]], x[3 * f[k] + 1], x[3 * f[k] + 2]];
+                    let (a, b, c) = (p(0), p(1), p(2));
+                    a[0] * (b[1] * c[2] - b[2] * c[1])
+                        + a[1] * (b[2] * c[0] - b[0] * c[2])
+                        + a[2] * (b[0] * c[1] - b[1] * c[0])
+                })
+                .sum::<f64>()
+                / 6.0
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g.fill(0.0);
         for f in &self.faces {
             for k in 0..3 {
@@ -386,8 +413,9 @@ impl SmoothFunction for EnclosedVolume {
                 }
             }
         }
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         // ∂²V/∂a_i ∂b_j = (1/6) ε_ijk c_k for the face (a, b, c) in cyclic order.
         let eps = |i: usize, j: usize, k: usize| -> f64 {
             match (i, j, k) {
@@ -418,6 +446,7 @@ impl SmoothFunction for EnclosedVolume {
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -431,18 +460,20 @@ impl SmoothFunction for SaddleFunction {
     fn hessian_pattern(&self) -> Vec<(usize, usize)> {
         vec![(0, 0), (1, 1), (2, 2)]
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        x[0] * x[0] - x[1] * x[1] + x[1].powi(4) + x[2] * x[2]
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok(x[0] * x[0] - x[1] * x[1] + x[1].powi(4) + x[2] * x[2])
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         g[0] = 2.0 * x[0];
         g[1] = -2.0 * x[1] + 4.0 * x[1].powi(3);
         g[2] = 2.0 * x[2];
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         h[0] = 2.0;
         h[1] = -2.0 + 12.0 * x[1] * x[1];
         h[2] = 2.0;
+        Ok(())
     }
 }
 
@@ -451,10 +482,10 @@ pub fn check_derivatives(f: &dyn SmoothFunction, x: &[f64], tol: f64) {
     let n = f.dim();
     let h = 1e-6;
     let mut g = vec![0.0; n];
-    f.gradient(x, &mut g);
+    f.gradient(x, &mut g).unwrap();
     let pattern = f.hessian_pattern();
     let mut vals = vec![0.0; pattern.len()];
-    f.hessian_values(x, &mut vals);
+    f.hessian_values(x, &mut vals).unwrap();
     let mut dense = vec![vec![0.0; n]; n];
     for (&(i, j), v) in pattern.iter().zip(&vals) {
         dense[i][j] += v;
@@ -467,7 +498,7 @@ pub fn check_derivatives(f: &dyn SmoothFunction, x: &[f64], tol: f64) {
         let mut xm = x.to_vec();
         xp[i] += h;
         xm[i] -= h;
-        let fd = (f.value(&xp) - f.value(&xm)) / (2.0 * h);
+        let fd = (f.value(&xp).unwrap() - f.value(&xm).unwrap()) / (2.0 * h);
         assert!(
             (fd - g[i]).abs() < tol * (1.0 + g[i].abs()),
             "gradient {i}: fd {fd} vs {}",
@@ -475,8 +506,8 @@ pub fn check_derivatives(f: &dyn SmoothFunction, x: &[f64], tol: f64) {
         );
         let mut gp = vec![0.0; n];
         let mut gm = vec![0.0; n];
-        f.gradient(&xp, &mut gp);
-        f.gradient(&xm, &mut gm);
+        f.gradient(&xp, &mut gp).unwrap();
+        f.gradient(&xm, &mut gm).unwrap();
         for j in 0..n {
             let fd = (gp[j] - gm[j]) / (2.0 * h);
             assert!(
@@ -524,15 +555,17 @@ impl SmoothFunction for CoupledWells {
         }
         p
     }
-    fn value(&self, x: &[f64]) -> f64 {
-        let wells: f64 = x.iter().map(|v| 0.25 * (v * v - 1.0).powi(2)).sum();
-        let springs: f64 = x
-            .windows(2)
-            .map(|w| 0.5 * self.c * (w[0] - w[1]).powi(2))
-            .sum();
-        wells + springs
+    fn value(&self, x: &[f64]) -> Result<f64, EvaluationError> {
+        Ok({
+            let wells: f64 = x.iter().map(|v| 0.25 * (v * v - 1.0).powi(2)).sum();
+            let springs: f64 = x
+                .windows(2)
+                .map(|w| 0.5 * self.c * (w[0] - w[1]).powi(2))
+                .sum();
+            wells + springs
+        })
     }
-    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> Result<(), EvaluationError> {
         for i in 0..self.n {
             g[i] = x[i] * (x[i] * x[i] - 1.0);
             if i > 0 {
@@ -542,11 +575,14 @@ impl SmoothFunction for CoupledWells {
                 g[i] += self.c * (x[i] - x[i + 1]);
             }
         }
+        Ok(())
     }
-    fn hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         self.fill(x, h, false);
+        Ok(())
     }
-    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) {
+    fn convexified_hessian_values(&self, x: &[f64], h: &mut [f64]) -> Result<(), EvaluationError> {
         self.fill(x, h, true);
+        Ok(())
     }
 }

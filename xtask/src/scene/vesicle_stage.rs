@@ -333,7 +333,7 @@ impl VesicleInputs<'_> {
             }
             drop(last);
             let x = r.outcome.state.x.clone();
-            let fallback = r.exact_fallback.clone();
+            let fallback = r.exact_fallback.as_ref().map(|e| e.to_string());
             let setup = crate::mesh_out::ElasticSetup {
                 reference: r.mesh.reference_positions.clone(),
                 parameters: elastic::Parameters {
