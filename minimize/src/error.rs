@@ -1,6 +1,6 @@
 //! The one error type of the crate.
 
-use crate::function::FunctionError;
+use crate::solver::FunctionError;
 use crate::solver::State;
 
 /// Everything that can go wrong when building or minimising a [`crate::Problem`].

@@ -254,13 +254,41 @@ impl SmoothFunction for PolygonArea {
     }
 }
 
-/// Regular icosahedron: 12 vertices (circumradius 1) and 20 faces, outward oriented (mesh's, as flat
-/// coordinates and `usize` faces).
+/// Regular icosahedron: 12 vertices (circumradius 1) and 20 faces, outward oriented, as flat
+/// coordinates and `usize` faces: the vertices (0, ±1, ±φ) and their cyclic permutations, the
+/// faces every triple of mutual nearest neighbours.
 pub fn icosahedron() -> (Vec<f64>, Vec<[usize; 3]>) {
-    let (pos, tris) = mesh::icosahedron();
-    let x = pos.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-    let faces = tris.iter().map(|t| t.map(|v| v as usize)).collect();
-    (x, faces)
+    let phi = 0.5 * (1.0 + 5f64.sqrt());
+    let norm = (1.0 + phi * phi).sqrt();
+    let mut p: Vec<[f64; 3]> = Vec::new();
+    for (a, b) in [(1.0, phi), (1.0, -phi), (-1.0, phi), (-1.0, -phi)] {
+        p.extend([[0.0, a, b], [a, b, 0.0], [b, 0.0, a]]);
+    }
+    let p: Vec<[f64; 3]> = p.iter().map(|q| q.map(|c| c / norm)).collect();
+    let d2 = |i: usize, j: usize| (0..3).map(|k| (p[i][k] - p[j][k]).powi(2)).sum::<f64>();
+    let edge = 4.0 / (norm * norm);
+    let near = |i: usize, j: usize| (d2(i, j) - edge).abs() < 1e-9;
+    let mut faces = Vec::new();
+    for a in 0..12 {
+        for b in a + 1..12 {
+            for c in b + 1..12 {
+                if near(a, b) && near(b, c) && near(a, c) {
+                    // Outward: (pb − pa) × (pc − pa) along pa.
+                    let u: Vec<f64> = (0..3).map(|k| p[b][k] - p[a][k]).collect();
+                    let v: Vec<f64> = (0..3).map(|k| p[c][k] - p[a][k]).collect();
+                    let n = [
+                        u[1] * v[2] - u[2] * v[1],
+                        u[2] * v[0] - u[0] * v[2],
+                        u[0] * v[1] - u[1] * v[0],
+                    ];
+                    let out: f64 = (0..3).map(|k| n[k] * p[a][k]).sum();
+                    faces.push(if out > 0.0 { [a, b, c] } else { [a, c, b] });
+                }
+            }
+        }
+    }
+    assert_eq!(faces.len(), 20, "icosahedron faces");
+    (p.into_iter().flatten().collect(), faces)
 }
 
 /// The edges of a triangle list.

@@ -11,7 +11,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
-use crate::pattern::SymmetricPattern;
+use crate::solver::pattern::SymmetricPattern;
 
 /// A reusable LLᵀ factorisation on a fixed [`SymmetricPattern`].
 pub struct ShiftedCholesky {

@@ -2,7 +2,7 @@
 //! re-minimisation, and whether the same energy is reached.
 
 use crate::error::MinimizeError;
-use crate::problem::Problem;
+use crate::solver::problem::Problem;
 use crate::solver::{Minimizer, Outcome};
 
 /// Result of one jiggle: the energies before and after and the re-minimised outcome.

@@ -1,4 +1,4 @@
-//! Runs of the tension ensemble ([`crate::tension_ensemble`]) on a composite vesicle: the cold
+//! Runs of the tension ensemble ([`crate::vesicle::tension_ensemble`]) on a composite vesicle: the cold
 //! protocol (the v̄ ensemble at the held volume, then a continuation in tension) and warm starts
 //! from a relaxed state of either ensemble on the same mesh (mesh continuation in tension).
 //!
@@ -23,9 +23,9 @@ use std::time::Instant;
 use mesh::CompositeMesh;
 
 use crate::error::MinimizeError;
-use crate::protocol::{relax_composite, Progress, Protocol, Relaxation};
 use crate::solver::{IterationRecord, Minimizer, Outcome, Settings};
-use crate::tension_ensemble::{TensionProblem, TensionReport};
+use crate::vesicle::protocol::{relax_composite, Progress, Protocol, Relaxation};
+use crate::vesicle::tension_ensemble::{TensionProblem, TensionReport};
 use crate::vesicle::StepMode;
 
 /// A tension-ensemble run: the composite vesicle of `volume` at reduced tension τ̃.
@@ -35,7 +35,7 @@ pub struct TensionProtocol {
     /// budget; its `reduced_volume` is v̄₀, which fixes the held volume
     /// V = v̄₀ A₀^{3/2}/√(36π) ([`crate::held_volume`]).
     pub volume: Protocol,
-    /// τ̃ = τR²/B (units of [`crate::tension_ensemble`]).
+    /// τ̃ = τR²/B (units of [`crate::vesicle::tension_ensemble`]).
     pub reduced_tension: f64,
     /// Settings of the intermediate steps of the continuation in tension (loose step, no saddle
     /// check).

@@ -14,9 +14,9 @@
 
 use std::time::Instant;
 
-use crate::dense::norm_inf;
 use crate::error::MinimizeError;
-use crate::problem::Problem;
+use crate::solver::dense::norm_inf;
+use crate::solver::problem::Problem;
 use crate::solver::{Failure, IterationRecord, Minimizer, Outcome, Settings};
 
 /// Smallest continuation step in s before the approach gives up.

@@ -10,9 +10,9 @@
 
 use nalgebra::DMatrix;
 
-use crate::dense::{axpy, dot};
 use crate::error::MinimizeError;
-use crate::problem::Problem;
+use crate::solver::dense::{axpy, dot};
+use crate::solver::problem::Problem;
 use crate::solver::Minimizer;
 
 impl Minimizer {

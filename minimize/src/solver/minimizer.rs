@@ -8,13 +8,13 @@ use std::time::Instant;
 use faer::Par;
 use nalgebra::DMatrix;
 
-use crate::assembly::{Assembly, Shape};
-use crate::dense::{axpy, dot, norm_inf, SymPinv};
 use crate::error::MinimizeError;
-use crate::factor::ShiftedCholesky;
-use crate::function::FunctionError;
-use crate::kkt::{Bordered, Ppcg};
-use crate::problem::Problem;
+use crate::solver::assembly::{Assembly, Shape};
+use crate::solver::dense::{axpy, dot, norm_inf, SymPinv};
+use crate::solver::factor::ShiftedCholesky;
+use crate::solver::function::FunctionError;
+use crate::solver::kkt::{Bordered, Ppcg};
+use crate::solver::problem::Problem;
 
 /// Solver settings. Defaults follow the paper's criterion (Newton step below 1e-9).
 #[derive(Debug, Clone)]
@@ -1105,7 +1105,7 @@ impl Minimizer {
         alpha: f64,
         shift: f64,
         factorizations: usize,
-        info: Option<crate::kkt::StepInfo>,
+        info: Option<crate::solver::kkt::StepInfo>,
         kind: StepKind,
         convexified: bool,
         start: Instant,

@@ -9,7 +9,7 @@
 //!   at petaled outlines (measured: α = 2.1, φs = 0.08, 10⁴ facets, stuck at
 //!   v̄ = 0.7696). [`Start::TwoCaps`] (the default) re-embeds the same mesh on two
 //!   spherical caps whose discrete v̄ is already the target
-//!   ([`crate::embedding::two_cap_embedding`]: the solid keeps its area and is only
+//!   ([`crate::vesicle::embedding::two_cap_embedding`]: the solid keeps its area and is only
 //!   sheared by the equal-area map), so the volume ramp is empty and the first stage
 //!   converges in about 45 Newton iterations at Y = 10⁴ (same case: 7 s).
 //!   [`Start::FlatTop`] keeps the paper's start;
@@ -82,7 +82,7 @@ pub enum Start {
     /// The mesh as generated: flat top on a spherical cap (SI section 4, v̄ ≈ 0.77).
     FlatTop,
     /// The same mesh re-embedded on two spherical caps whose discrete v̄ is the target
-    /// ([`crate::embedding::two_cap_embedding`]); the default.
+    /// ([`crate::vesicle::embedding::two_cap_embedding`]); the default.
     TwoCaps,
 }
 
@@ -944,7 +944,7 @@ fn relax_on(
         (Some(p), _) => p.to_vec(),
         (None, Start::FlatTop) => mesh.surface.positions().to_vec(),
         (None, Start::TwoCaps) => {
-            crate::embedding::two_cap_embedding(&mesh, protocol.reduced_volume)
+            crate::vesicle::embedding::two_cap_embedding(&mesh, protocol.reduced_volume)
         }
     };
     let mut surface = mesh.surface.clone();
@@ -1052,8 +1052,10 @@ impl Relaxation {
     /// has this state as its stationary point, exactly once the state is settled in its own
     /// step frames ([`Relaxation::settle`]).
     pub fn reduced_tension(&self) -> Result<f64, MinimizeError> {
-        let nu =
-            crate::tension_ensemble::fluid_area_multiplier(&self.problem, &self.outcome.state.x)?;
+        let nu = crate::vesicle::tension_ensemble::fluid_area_multiplier(
+            &self.problem,
+            &self.outcome.state.x,
+        )?;
         let area = self.problem.total_area_target();
         Ok(nu * area / (4.0 * std::f64::consts::PI * self.problem.bending_modulus()))
     }

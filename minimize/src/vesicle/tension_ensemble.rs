@@ -30,7 +30,7 @@
 use std::f64::consts::PI;
 
 use crate::error::MinimizeError;
-use crate::problem::Problem;
+use crate::solver::problem::Problem;
 use crate::solver::State;
 use crate::vesicle::{StepMode, VesicleProblem, VesicleReport};
 

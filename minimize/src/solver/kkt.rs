@@ -19,9 +19,9 @@
 
 use nalgebra::DMatrix;
 
-use crate::dense::{axpy, dot, SymPinv};
-use crate::factor::ShiftedCholesky;
-use crate::pattern::SymmetricPattern;
+use crate::solver::dense::{axpy, dot, SymPinv};
+use crate::solver::factor::ShiftedCholesky;
+use crate::solver::pattern::SymmetricPattern;
 
 /// Relative cut-off for the Schur complement's pseudo-inverse.
 const SCHUR_CUT: f64 = 1e-13;

@@ -37,9 +37,14 @@ use mesh::{Region, Surface, VertexClass};
 use nalgebra::Vector3;
 
 use crate::error::MinimizeError;
-use crate::function::{EvaluationError, FunctionError, SmoothFunction};
-use crate::gauge::{rigid_body_constraints, rigid_body_gauge};
-use crate::problem::{Problem, StepFrames};
+use crate::solver::function::{EvaluationError, FunctionError, SmoothFunction};
+use crate::solver::gauge::{rigid_body_constraints, rigid_body_gauge};
+use crate::solver::problem::{Problem, StepFrames};
+
+pub mod embedding;
+pub(crate) mod protocol;
+pub mod tension_ensemble;
+pub(crate) mod tension_protocol;
 
 /// How Newton steps move the vertices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -227,7 +232,7 @@ fn solid_gauge(
 ) -> Result<Vec<(crate::LinearFunction, f64, f64)>, MinimizeError> {
     let solid: Vec<bool> = frames.fluid.iter().map(|f| !f).collect();
     if solid.iter().filter(|s| **s).count() >= 3 {
-        crate::gauge::rigid_body_constraints_on(x, &solid)
+        crate::solver::gauge::rigid_body_constraints_on(x, &solid)
     } else {
         rigid_body_constraints(x)
     }

@@ -3,9 +3,9 @@
 //! the reduced (free) coordinates.
 
 use crate::error::MinimizeError;
-use crate::function::FunctionError;
-use crate::pattern::{SymmetricPattern, DROPPED};
-use crate::problem::Problem;
+use crate::solver::function::FunctionError;
+use crate::solver::pattern::{SymmetricPattern, DROPPED};
+use crate::solver::problem::Problem;
 
 /// Structure of a problem as seen by a workspace; a run checks it has not changed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -599,7 +599,6 @@ impl FrameMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vesicle::{StepMode, VesicleProblem};
 
     #[test]
     fn orbit_weights_count_every_element_once() {
@@ -615,8 +614,11 @@ mod tests {
         assert!(orbit_weights(&[vec![0, 1], vec![1, 0]], &images).is_none());
     }
 
+    // A test of the assembly on the vesicle domain's symmetric problems.
+    #[cfg(feature = "vesicle")]
     #[test]
     fn one_element_per_orbit_gives_the_whole_reduced_hessian() {
+        use crate::vesicle::{StepMode, VesicleProblem};
         // Mirror-reduced and half-turn-reduced composite vesicles at a
         // symmetric, non-trivial state: the reduced Lagrangian Hessian assembled from one
         // element per orbit (weighted by the orbit's size) equals the one assembled from every
@@ -625,7 +627,7 @@ mod tests {
         let m = mesh::composite_vesicle(&spec).unwrap();
         let mut surface = m.surface.clone();
         surface
-            .set_positions(&crate::embedding::two_cap_embedding(&m, 0.97))
+            .set_positions(&crate::vesicle::embedding::two_cap_embedding(&m, 0.97))
             .unwrap();
         let params = elastic::Parameters {
             young_modulus: 1e5,

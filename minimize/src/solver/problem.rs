@@ -2,7 +2,7 @@
 //! with targets, and fixed coordinates (a gauge that removes exact zero modes).
 
 use crate::error::MinimizeError;
-use crate::function::{FunctionError, SmoothFunction};
+use crate::solver::function::{FunctionError, SmoothFunction};
 
 /// One weighted energy term, E\_t = w · f(x).
 pub struct Term {
@@ -112,7 +112,7 @@ pub trait StepFrames: Send + Sync {
     /// its elements other than the identity (`images[g][v]`). With it, a solver assembles the
     /// Hessian from one element per orbit, weighted by the orbit's size: on the symmetric
     /// subspace the reduced Hessian is the same, for a fraction of the element Hessians
-    /// (a quarter for the two mirror planes of [`crate::vesicle::MirrorFrames`]). `None` (the
+    /// (a quarter for a symmetry group of two mirror planes). `None` (the
     /// default): every element is assembled.
     fn symmetry_images(&self) -> Option<Vec<Vec<u32>>> {
         None
