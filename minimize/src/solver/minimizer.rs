@@ -5,9 +5,10 @@
 
 use std::time::Instant;
 
-use faer::Par;
 use nalgebra::DMatrix;
 
+use super::records::{Counts, IterationRecord, Outcome, State, StepKind};
+use super::settings::{RestorationMetric, Settings};
 use crate::error::MinimizeError;
 use crate::solver::assembly::{Assembly, Shape};
 use crate::solver::dense::{axpy, dot, norm_inf, SymPinv};
@@ -15,274 +16,6 @@ use crate::solver::factor::ShiftedCholesky;
 use crate::solver::function::FunctionError;
 use crate::solver::kkt::{Bordered, Ppcg};
 use crate::solver::problem::Problem;
-
-/// Solver settings. Defaults follow the paper's criterion (Newton step below 1e-9).
-#[derive(Debug, Clone)]
-pub struct Settings {
-    /// Maximum number of iterations (Newton or gradient steps).
-    pub max_iterations: usize,
-    /// Converged when the full Newton step is below this (infinity norm, in the
-    /// coordinates' units; SI section 4: 1e-9 with R = 1).
-    pub step_tolerance: f64,
-    /// ... and the projected gradient ‖∇E + Cᵀν‖∞ is below this, or the energy decrease it
-    /// predicts along the Newton step, |pgᵀd|, is below the energy's rounding noise (no step
-    /// could lower the energy measurably).
-    pub gradient_tolerance: f64,
-    /// Constraints are restored to this relative residual after every step.
-    pub constraint_tolerance: f64,
-    /// Maximum restoration projections per restoration.
-    pub max_restorations: usize,
-    /// Largest step in any coordinate (infinity norm); longer steps are scaled down.
-    pub max_step: f64,
-    /// Projected-CG iterations per Newton step.
-    pub max_cg_iterations: usize,
-    /// Relative tolerance of projected CG (on the square root of the Newton decrement).
-    pub cg_tolerance: f64,
-    /// Armijo sufficient-decrease constant.
-    pub armijo: f64,
-    /// Maximum halvings of the step in one line search.
-    pub max_backtracks: usize,
-    /// Smallest nonzero inertia-control shift, relative to max\_i H\_ii / M\_ii.
-    pub min_relative_shift: f64,
-    /// Parallelism of the sparse factorisation (use `Par::Seq` inside rayon sweeps).
-    pub par: Par,
-    /// Compute the lowest constrained eigenvalue at the end (saddle check).
-    pub saddle_check: bool,
-    /// Eigenvalues below `-saddle_tolerance` count as a saddle.
-    pub saddle_tolerance: f64,
-    /// Length (infinity norm) of the step along a negative eigenvector.
-    pub saddle_step: f64,
-    /// Maximum number of saddle escapes per run.
-    pub max_saddle_escapes: usize,
-    /// Lanczos iterations for the saddle check.
-    pub lanczos_steps: usize,
-    /// Norm of the minimum-norm restoration correction.
-    pub restoration_metric: RestorationMetric,
-    /// When step frames ([`crate::StepFrames`]) are recomputed.
-    pub frame_updates: FrameUpdates,
-    /// Which Hessian of the energy the Newton steps factor.
-    pub hessian: HessianChoice,
-    /// When the start is too far from the constraint targets for the first restoration,
-    /// approach them by continuation (minimise at targets moved stepwise from the start's
-    /// constraint values; `Minimizer::approach_targets`) instead of failing.
-    pub target_continuation: bool,
-}
-
-/// Which Hessian of the energy the Newton iterations use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HessianChoice {
-    /// The exact Hessian of the Lagrangian (the default): quadratic convergence near a minimum.
-    Exact,
-    /// The convexified Hessian of the energy terms
-    /// ([`crate::SmoothFunction::convexified_hessian_values`]; the constraints' Hessians stay
-    /// exact) until the first iteration whose factorisation needs no inertia-control shift, then
-    /// the exact one for the rest of the run.
-    ///
-    /// Far from equilibrium the exact bending Hessian of a graded mesh has negative curvature at
-    /// its finest vertices, the shift that makes H + δM positive definite grows like 1/h⁴, and
-    /// the shifted steps degrade to short gradient steps. The convexified Hessian needs shifts
-    /// of a few 10³ instead; once no shift is needed the region is convex enough for the exact
-    /// Hessian, which then converges quadratically (the convexified one only linearly).
-    /// Measured on the first stage of the composite-vesicle protocol (the shape relaxing from
-    /// the two-cap start at Y = 10⁴) at α = 3.5, φs = 0.02, v̄ = 0.985 (15036 facets): 239
-    /// iterations instead of 752; the whole point 325 iterations and 23 CPU s instead of 840
-    /// and 75 s.
-    ConvexifiedUntilUnshifted,
-}
-
-/// When the step frames of a problem are recomputed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FrameUpdates {
-    /// Once per run, at its start: the run minimises over the fixed linear
-    /// parametrisation x₀ + T t, a smooth problem on which Newton converges
-    /// quadratically (the default).
-    PerRun,
-    /// At every iteration: the parametrisation follows the iterate. With normal-only
-    /// fluid frames the problem then changes under the iteration wherever the
-    /// tangential gradient is not zero, and convergence is at best linear (measured:
-    /// α = 1, φs = 0.02, v̄ = 0.995 at Y = 3·10⁶ creeps by 10⁻¹⁰ per iteration with
-    /// inertia shifts of 1–30 for 200 iterations).
-    EveryIteration,
-}
-
-/// Which norm the constraint restoration minimises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RestorationMetric {
-    /// Plain Euclidean norm of the coordinate change (Surface Evolver's projection;
-    /// the default). The correction at a vertex scales with its constraint gradient,
-    /// i.e. with its local area, so fine facets move little.
-    Euclidean,
-    /// The inertia-control metric M (lumped vertex areas): the correction scales like
-    /// 1/h and concentrates on the finest facets (measured: on a 10⁴-facet α = 2.1
-    /// composite it crumples the graded band along the outline, solid bending ×70).
-    Metric,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            max_iterations: 200,
-            step_tolerance: 1e-9,
-            gradient_tolerance: 1e-6,
-            constraint_tolerance: 1e-12,
-            max_restorations: 30,
-            max_step: f64::INFINITY,
-            max_cg_iterations: 200,
-            cg_tolerance: 1e-10,
-            armijo: 1e-4,
-            max_backtracks: 40,
-            min_relative_shift: 1e-12,
-            par: Par::Seq,
-            saddle_check: true,
-            saddle_tolerance: 1e-8,
-            saddle_step: 1e-2,
-            max_saddle_escapes: 5,
-            lanczos_steps: 60,
-            restoration_metric: RestorationMetric::Euclidean,
-            frame_updates: FrameUpdates::PerRun,
-            hessian: HessianChoice::Exact,
-            target_continuation: true,
-        }
-    }
-}
-
-impl Settings {
-    fn validate(&self) -> Result<(), MinimizeError> {
-        let positive = [
-            ("step_tolerance", self.step_tolerance),
-            ("gradient_tolerance", self.gradient_tolerance),
-            ("constraint_tolerance", self.constraint_tolerance),
-            ("max_step", self.max_step),
-            ("cg_tolerance", self.cg_tolerance),
-            ("min_relative_shift", self.min_relative_shift),
-            ("saddle_step", self.saddle_step),
-        ];
-        for (field, value) in positive {
-            if !(value > 0.0) {
-                return Err(MinimizeError::InvalidInput {
-                    field,
-                    value: value.to_string(),
-                    expected: "> 0",
-                });
-            }
-        }
-        if !(self.armijo > 0.0 && self.armijo < 0.5) {
-            return Err(MinimizeError::InvalidInput {
-                field: "armijo",
-                value: self.armijo.to_string(),
-                expected: "in (0, 0.5)",
-            });
-        }
-        if self.max_iterations == 0 {
-            return Err(MinimizeError::InvalidInput {
-                field: "max_iterations",
-                value: "0".into(),
-                expected: "at least 1",
-            });
-        }
-        Ok(())
-    }
-}
-
-/// A configuration with its energy, multipliers and residuals.
-#[derive(Debug, Clone)]
-pub struct State {
-    /// All coordinates.
-    pub x: Vec<f64>,
-    /// E(x).
-    pub energy: f64,
-    /// Lagrange multipliers ν of L = E + Σ ν\_k (c\_k − target\_k).
-    pub multipliers: Vec<f64>,
-    /// Iterations done when this state was accepted.
-    pub iteration: usize,
-    /// Last full Newton step (infinity norm).
-    pub step: f64,
-    /// Projected gradient ‖∇E + Cᵀν‖∞.
-    pub gradient: f64,
-    /// Largest relative constraint residual.
-    pub constraint_residual: f64,
-}
-
-/// What kind of step an iteration took.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepKind {
-    /// Newton step (exact, or shifted if negative curvature was met).
-    Newton,
-    /// Projected-gradient fallback.
-    Gradient,
-    /// Step along a negative eigenvector of the constrained Hessian.
-    SaddleEscape,
-}
-
-/// One line of the per-iteration report passed to the observer.
-#[derive(Debug, Clone)]
-pub struct IterationRecord {
-    /// Iteration number (1-based).
-    pub iteration: usize,
-    /// Energy after the step.
-    pub energy: f64,
-    /// Full Newton step length (infinity norm) computed at this iteration.
-    pub newton_step: f64,
-    /// Accepted step length (infinity norm).
-    pub step: f64,
-    /// Line-search fraction of the step taken.
-    pub alpha: f64,
-    /// Projected gradient before the step (infinity norm).
-    pub gradient: f64,
-    /// Largest relative constraint residual after restoration.
-    pub constraint_residual: f64,
-    /// Inertia-control shift δ of H + δM.
-    pub shift: f64,
-    /// Factorisations tried (one per shift).
-    pub factorizations: usize,
-    /// Projected-CG iterations.
-    pub cg_iterations: usize,
-    /// Whether CG met negative curvature (the reduced Hessian is not positive definite).
-    pub negative_curvature: bool,
-    /// The kind of step.
-    pub kind: StepKind,
-    /// Whether the step used the convexified Hessian ([`HessianChoice`]).
-    pub convexified: bool,
-    /// Seconds since the start of the run.
-    pub seconds: f64,
-}
-
-/// Result of a successful run.
-#[derive(Debug, Clone)]
-pub struct Outcome {
-    /// The converged state.
-    pub state: State,
-    /// Total iterations.
-    pub iterations: usize,
-    /// Lowest eigenvalue of the Hessian of the Lagrangian on the constraint tangent
-    /// space (gauge removed), if the saddle check ran.
-    pub lowest_eigenvalue: Option<f64>,
-    /// Saddle escapes done.
-    pub saddle_escapes: usize,
-    /// Wall time in seconds.
-    pub seconds: f64,
-    /// Every iteration.
-    pub history: Vec<IterationRecord>,
-    /// Evaluation counts (energy values, gradients, Hessians, factorisations).
-    pub counts: Counts,
-    /// Nonzeros of the Cholesky factor (memory measure).
-    pub factor_nnz: usize,
-}
-
-/// Evaluation counters, for honest work-precision reports.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Counts {
-    /// Energy evaluations.
-    pub energies: usize,
-    /// Gradient evaluations.
-    pub gradients: usize,
-    /// Hessian assemblies.
-    pub hessians: usize,
-    /// Numeric Cholesky factorisations (successful or not).
-    pub factorizations: usize,
-    /// Triangular solves.
-    pub solves: usize,
-}
 
 /// A constrained Newton minimiser bound to one problem structure (dimension, terms,
 /// constraints, fixed coordinates). Built once; `minimize` may be called repeatedly
@@ -327,16 +60,16 @@ pub struct Minimizer {
     pub(crate) assembly: Assembly,
     pub(crate) factor: ShiftedCholesky,
     pub(crate) bordered: Bordered,
-    ppcg: Ppcg,
+    pub(crate) ppcg: Ppcg,
     pub(crate) settings: Settings,
     pub(crate) h_values: Vec<f64>,
     pub(crate) cons: Vec<Vec<f64>>,
-    g: Vec<f64>,
-    d: Vec<f64>,
-    residuals: Vec<f64>,
-    nu: Vec<f64>,
+    pub(crate) g: Vec<f64>,
+    pub(crate) d: Vec<f64>,
+    pub(crate) residuals: Vec<f64>,
+    pub(crate) nu: Vec<f64>,
     pub(crate) counts: Counts,
-    last_shift: f64,
+    pub(crate) last_shift: f64,
     pub(crate) factor_x: Vec<f64>,
     /// Whether the current factor is of the convexified Hessian.
     pub(crate) factor_convexified: bool,
@@ -447,13 +180,13 @@ impl Minimizer {
         Ok(())
     }
 
-    fn energy(&mut self, problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
+    pub(crate) fn energy(&mut self, problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
         self.counts.energies += 1;
         problem.energy(x)
     }
 
     /// Energy noise level: a few ulps of the sum of |term|.
-    fn energy_noise(problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
+    pub(crate) fn energy_noise(problem: &Problem, x: &[f64]) -> Result<f64, FunctionError> {
         let s: f64 = problem
             .terms()
             .iter()
@@ -487,7 +220,11 @@ impl Minimizer {
     }
 
     /// c(x) − target − offset into `self.residuals` (the offsets of a continuation).
-    fn shifted_residuals(&mut self, problem: &Problem, x: &[f64]) -> Result<(), FunctionError> {
+    pub(crate) fn shifted_residuals(
+        &mut self,
+        problem: &Problem,
+        x: &[f64],
+    ) -> Result<(), FunctionError> {
         self.assembly
             .constraint_residuals(problem, x, &mut self.residuals)?;
         for (r, o) in self.residuals.iter_mut().zip(&self.target_offsets) {
@@ -810,7 +547,7 @@ impl Minimizer {
         }
     }
 
-    fn outcome(
+    pub(crate) fn outcome(
         &self,
         state: State,
         lowest: Option<f64>,
@@ -830,310 +567,12 @@ impl Minimizer {
         }
     }
 
-    /// Newton iterations from a feasible `x` until the step criterion holds.
-    pub(crate) fn run_newton(
-        &mut self,
-        problem: &Problem,
-        x: &mut Vec<f64>,
-        iteration: &mut usize,
-        history: &mut Vec<IterationRecord>,
-        start: Instant,
-        observer: &mut dyn FnMut(&IterationRecord),
-    ) -> Result<State, MinimizeError> {
-        let n = self.assembly.n();
-        let mut pg = vec![0.0; n];
-        let function_error = |source, iteration, last: Option<State>| MinimizeError::Function {
-            source,
-            iteration,
-            last: last.map(Box::new),
-        };
-        let mut energy = self
-            .energy(problem, x)
-            .map_err(|e| function_error(e, *iteration, None))?;
-        let mut last = self
-            .state(x, energy, *iteration, f64::INFINITY, f64::INFINITY, problem)
-            .map_err(|e| function_error(e, *iteration, None))?;
-        if !energy.is_finite() {
-            return Err(self.fail(Failure::NonFinite("energy"), *iteration, last));
-        }
-        let mut gradient_alpha: f64 = 1.0;
-        let mut stalls = 0;
-        let mut convexified = self.settings.hessian == HessianChoice::ConvexifiedUntilUnshifted;
-        let c_slack: Vec<f64> = problem
-            .constraints()
-            .iter()
-            .map(|c| c.scale * self.settings.constraint_tolerance)
-            .collect();
-        let mut g = std::mem::take(&mut self.g);
-        let mut d = std::mem::take(&mut self.d);
-        let newton = || -> Result<State, MinimizeError> {
-            loop {
-                if *iteration >= self.settings.max_iterations {
-                    return Err(MinimizeError::NotConverged {
-                        iterations: *iteration,
-                        step: last.step,
-                        gradient: last.gradient,
-                        last: Box::new(last),
-                    });
-                }
-                *iteration += 1;
-                if self.settings.frame_updates == FrameUpdates::EveryIteration {
-                    self.assembly.update_frames(problem, x);
-                }
-                // Gradient, constraint gradients, multipliers, projected gradient.
-                self.counts.gradients += 1;
-                let evaluated = self
-                    .assembly
-                    .energy_gradient(problem, x, &mut g)
-                    .and_then(|()| {
-                        self.assembly
-                            .constraint_gradients(problem, x, &mut self.cons)
-                    })
-                    .and_then(|()| self.shifted_residuals(problem, x));
-                if let Err(e) = evaluated {
-                    return Err(self.fail(Failure::Function(e), *iteration, last));
-                }
-                if g.iter()
-                    .chain(self.cons.iter().flatten())
-                    .any(|v| !v.is_finite())
-                {
-                    return Err(self.fail(Failure::NonFinite("gradient"), *iteration, last));
-                }
-                let mut nu = std::mem::take(&mut self.nu);
-                self.multipliers(&g, &mut nu, &mut pg);
-                self.nu = nu;
-                let gradient = norm_inf(&pg);
-                // Hessian of the Lagrangian and inertia control.
-                self.counts.hessians += 1;
-                let nu = self.nu.clone();
-                let mut hv = std::mem::take(&mut self.h_values);
-                let filled =
-                    self.assembly
-                        .lagrangian_hessian(problem, x, &nu, convexified, &mut hv);
-                self.h_values = hv;
-                if let Err(e) = filled {
-                    return Err(self.fail(Failure::Function(e), *iteration, last));
-                }
-                let step_convexified = convexified;
-                if self.h_values.iter().any(|v| !v.is_finite()) {
-                    return Err(self.fail(Failure::NonFinite("Hessian"), *iteration, last));
-                }
-                let mut kind = StepKind::Newton;
-                let mut info = None;
-                let mut shift = 0.0;
-                let mut factorizations = 0;
-                let mut above = 0.0;
-                loop {
-                    match self.factor_with_shift(above) {
-                        Ok((s, tries)) => {
-                            shift = s;
-                            factorizations += tries;
-                            self.factor_convexified = step_convexified;
-                        }
-                        Err((s, reason)) => {
-                            kind = StepKind::Gradient;
-                            if gradient_alpha == 0.0 {
-                                return Err(MinimizeError::Factorization {
-                                    iteration: *iteration,
-                                    shift: s,
-                                    reason,
-                                    last: Box::new(last),
-                                });
-                            }
-                            break;
-                        }
-                    }
-                    self.factor_x = x.clone();
-                    self.bordered.prepare(&mut self.factor, &self.cons);
-                    self.counts.solves += self.cons.len();
-                    let s = self.ppcg.step(
-                        &self.assembly.pattern,
-                        &self.h_values,
-                        &mut self.factor,
-                        &mut self.bordered,
-                        &self.cons,
-                        &g,
-                        &self.residuals,
-                        self.settings.max_cg_iterations,
-                        self.settings.cg_tolerance,
-                        1e-12 * (1.0 + norm_inf(x)),
-                        &c_slack,
-                        &mut d,
-                    );
-                    self.counts.solves += 2 + s.cg_iterations;
-                    info = Some(s);
-                    if s.reliable {
-                        break;
-                    }
-                    // The factor was too close to singular along a constraint direction
-                    // for the bordered solve (cancellation): raise the shift.
-                    above = shift.max(f64::MIN_POSITIVE);
-                }
-                // Convex enough for the exact Hessian from the next iteration on.
-                if step_convexified && kind == StepKind::Newton && shift == 0.0 {
-                    convexified = false;
-                }
-                let newton_step = if kind == StepKind::Newton && d.iter().all(|v| v.is_finite()) {
-                    norm_inf(&d)
-                } else {
-                    f64::NAN
-                };
-                // Converged: the paper's step criterion, and a small projected gradient, or one whose
-                // first-order decrease along the step is below the energy's rounding noise (the
-                // gradient of a stiff solid can stay above an absolute tolerance at a point where no
-                // step can lower the energy measurably; the stiff cases at t/R = 1e-3).
-                let noise = if newton_step.is_finite() {
-                    match Self::energy_noise(problem, x) {
-                        Ok(noise) => noise,
-                        Err(e) => return Err(self.fail(Failure::Function(e), *iteration, last)),
-                    }
-                } else {
-                    f64::NAN
-                };
-                let at_rounding_floor = newton_step.is_finite() && dot(&pg, &d).abs() <= noise;
-                if newton_step <= self.settings.step_tolerance
-                    && (gradient <= self.settings.gradient_tolerance || at_rounding_floor)
-                {
-                    // Converged: take the (tiny) final step and stop.
-                    let mut xt = x.clone();
-                    self.assembly.axpy_full(&mut xt, 1.0, &d);
-                    if self.restore(problem, &mut xt).is_ok() && problem.check(&xt).is_ok() {
-                        // Not taken where some function cannot be evaluated.
-                        if let Ok(et) = self.energy(problem, &xt) {
-                            if et.is_finite() && et <= energy + noise {
-                                *x = xt;
-                                energy = et;
-                            }
-                        }
-                    }
-                    let state =
-                        self.state(x, energy, *iteration, newton_step, gradient, problem)?;
-                    let rec = self.record(
-                        &state,
-                        newton_step,
-                        newton_step,
-                        1.0,
-                        shift,
-                        factorizations,
-                        info,
-                        kind,
-                        step_convexified,
-                        start,
-                    );
-                    observer(&rec);
-                    history.push(rec);
-                    return Ok(state);
-                }
-                // The energy's slope along d on the constraint manifold is the
-                // Lagrangian's, pgᵀd (the constraint-correction part of d is restoration).
-                if kind == StepKind::Newton && !(dot(&pg, &d) < 0.0) {
-                    kind = StepKind::Gradient;
-                }
-                // Line search (Newton, else projected gradient).
-                let mut accepted = None;
-                if kind == StepKind::Newton {
-                    accepted = self.line_search(problem, x, energy, &pg, &d, 1.0, true)?;
-                    if accepted.is_none() {
-                        kind = StepKind::Gradient;
-                    }
-                }
-                if kind == StepKind::Gradient {
-                    for (di, pgi) in d.iter_mut().zip(&pg) {
-                        *di = -pgi;
-                    }
-                    for (di, w) in d.iter_mut().zip(&self.assembly.metric) {
-                        *di /= w;
-                    }
-                    // After a failed gradient search, start the next one afresh (a zero start would
-                    // "accept" a zero step forever).
-                    let alpha0 = if gradient_alpha > 0.0 {
-                        (gradient_alpha * 4.0).min(1e6)
-                    } else {
-                        1.0
-                    };
-                    accepted = self.line_search(problem, x, energy, &pg, &d, alpha0, false)?;
-                    gradient_alpha = accepted
-                        .as_ref()
-                        .map_or(0.0, |a: &(f64, Vec<f64>, f64)| a.0);
-                }
-                let Some((alpha, xt, et)) = accepted else {
-                    stalls += 1;
-                    if stalls >= 2 {
-                        return Err(MinimizeError::NotConverged {
-                            iterations: *iteration,
-                            step: newton_step,
-                            gradient,
-                            last: Box::new(last),
-                        });
-                    }
-                    continue;
-                };
-                stalls = 0;
-                let step = alpha * norm_inf(&d);
-                *x = xt;
-                energy = et;
-                let state = self.state(x, energy, *iteration, newton_step, gradient, problem)?;
-                let rec = self.record(
-                    &state,
-                    newton_step,
-                    step,
-                    alpha,
-                    shift,
-                    factorizations,
-                    info,
-                    kind,
-                    step_convexified,
-                    start,
-                );
-                observer(&rec);
-                history.push(rec);
-                last = state;
-            }
-        };
-        let result = newton();
-        self.g = g;
-        self.d = d;
-        result
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn record(
-        &self,
-        state: &State,
-        newton_step: f64,
-        step: f64,
-        alpha: f64,
-        shift: f64,
-        factorizations: usize,
-        info: Option<crate::solver::kkt::StepInfo>,
-        kind: StepKind,
-        convexified: bool,
-        start: Instant,
-    ) -> IterationRecord {
-        IterationRecord {
-            iteration: state.iteration,
-            energy: state.energy,
-            newton_step,
-            step,
-            alpha,
-            gradient: state.gradient,
-            constraint_residual: state.constraint_residual,
-            shift,
-            factorizations,
-            cg_iterations: info.map_or(0, |i| i.cg_iterations),
-            negative_curvature: info.is_some_and(|i| i.negative_curvature),
-            kind,
-            convexified,
-            seconds: start.elapsed().as_secs_f64(),
-        }
-    }
-
     /// Backtracking Armijo search on E over restored trial points x(α) = R(x + αd),
     /// with slope pgᵀd (projected gradient). With `tolerate_noise`, a decrease lost
     /// in the rounding noise of E is accepted (Newton steps at the noise floor).
     /// `Ok(None)` if no acceptable step was found.
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
-    fn line_search(
+    pub(crate) fn line_search(
         &mut self,
         problem: &Problem,
         x: &[f64],

@@ -14,13 +14,15 @@ pub(crate) mod gauge;
 pub(crate) mod jiggle;
 pub(crate) mod kkt;
 mod minimizer;
+mod newton;
 pub(crate) mod pattern;
 pub(crate) mod problem;
+mod records;
+mod settings;
 
 pub use function::{EvaluationError, FunctionError, LinearFunction, SmoothFunction};
 pub(crate) use minimizer::Failure;
-pub use minimizer::{
-    Counts, FrameUpdates, HessianChoice, IterationRecord, Minimizer, Outcome, RestorationMetric,
-    Settings, State, StepKind,
-};
+pub use minimizer::Minimizer;
 pub use problem::{Constraint, Problem, StepFrames, Term};
+pub use records::{Counts, IterationRecord, Outcome, State, StepKind};
+pub use settings::{FrameUpdates, HessianChoice, RestorationMetric, Settings};
