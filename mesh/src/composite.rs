@@ -241,6 +241,43 @@ pub struct WedgeSymmetry {
     pub on_mirror_a: Vec<bool>,
     /// Per wedge vertex: lies on the mirror line θ = π/6.
     pub on_mirror_b: Vec<bool>,
+    /// The global vertex of wedge vertex `i` in sector `j`, at `j * n_wedge_vertices + i` (a
+    /// vertex on a mirror line or at the origin is the same in every sector that shares it).
+    pub sector_vertices: Vec<u32>,
+}
+
+impl WedgeSymmetry {
+    /// The images of every global vertex under the mirrors x → −x and y → −y and under both
+    /// (the half turn about the z axis), from the construction: a vertex of sector `j` maps to
+    /// the same wedge vertex in sector 5 − j, 11 − j and j + 6 (mod 12).
+    ///
+    /// ```
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.4, 0.04, 600)).unwrap();
+    /// let images = c.symmetry.mirror_images();
+    /// let p = c.surface.positions();
+    /// for (v, [a, b, ab]) in images.iter().enumerate() {
+    ///     let (q, ra, rb, rab) = (p[v], p[*a as usize], p[*b as usize], p[*ab as usize]);
+    ///     assert!((ra - nalgebra::Vector3::new(-q.x, q.y, q.z)).norm() < 1e-12);
+    ///     assert!((rb - nalgebra::Vector3::new(q.x, -q.y, q.z)).norm() < 1e-12);
+    ///     assert!((rab - nalgebra::Vector3::new(-q.x, -q.y, q.z)).norm() < 1e-12);
+    /// }
+    /// ```
+    pub fn mirror_images(&self) -> Vec<[u32; 3]> {
+        let nw = self.n_wedge_vertices;
+        let image = |i: u32, j: usize| self.sector_vertices[j * nw + i as usize];
+        self.wedge_vertex
+            .iter()
+            .zip(&self.vertex_sector)
+            .map(|(&i, &j)| {
+                let j = j as usize;
+                [
+                    image(i, (17 - j) % 12),
+                    image(i, 11 - j),
+                    image(i, (j + 6) % 12),
+                ]
+            })
+            .collect()
+    }
 }
 
 /// Maps a point of the fundamental wedge to sector `j`.

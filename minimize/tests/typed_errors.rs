@@ -3,7 +3,10 @@
 //! solver and from the whole composite protocol.
 
 use elastic::ElasticError;
-use minimize::{MinimizeError, Minimizer, Settings, StepMode, VesicleProblem};
+use minimize::{
+    relax_composite, relax_composite_from, MinimizeError, Minimizer, Protocol, Settings, StepMode,
+    VesicleProblem,
+};
 
 /// The term named by `e` and its `elastic` error.
 fn failed_term(e: &MinimizeError) -> (&str, &ElasticError) {
@@ -48,4 +51,38 @@ fn a_start_with_a_degenerate_facet_names_the_bending_term() {
     );
     // The message names the term too.
     assert!(err.to_string().contains("`bending`"), "{err}");
+}
+
+#[test]
+fn an_unevaluable_carried_state_is_reported_typed_by_the_protocol() {
+    // t/R = 1e-2: Y = 10⁴, the protocol's first stiffness, so there is no stiffness ramp.
+    let protocol = Protocol::new(mesh::CompositeSpec::new(1.0, 0.08, 300), 1e-2, 0.4, 0.98);
+    let mut coarse = relax_composite(&protocol, &mut |_| {}).unwrap();
+    assert!(coarse.continuation_fallback.is_none());
+    // A state with the ring of a vertex on the symmetry axis collapsed onto it (mirror
+    // symmetric, so it stays collapsed when carried): the bending energy there is undefined,
+    // the continued run fails, and the protocol runs again from its own start.
+    coarse.polish = None;
+    let surface = &coarse.mesh.surface;
+    let x = &mut coarse.outcome.state.x;
+    let pole = (0..surface.n_vertices())
+        .find(|&v| x[3 * v].abs() < 1e-12 && x[3 * v + 1].abs() < 1e-12)
+        .expect("a vertex on the axis");
+    for &w in surface.topology().ring(pole) {
+        for k in 0..3 {
+            x[3 * w as usize + k] = x[3 * pole + k];
+        }
+    }
+    let r = relax_composite_from(&protocol, &coarse, &mut |_| {}).unwrap();
+    assert!(r.outcome.state.step < 1e-9);
+    let why = r
+        .continuation_fallback
+        .as_deref()
+        .expect("the carried state failed");
+    let (name, source) = failed_term(why);
+    assert_eq!(name, "bending", "{why}");
+    assert!(
+        matches!(source, ElasticError::NonFinite { .. }),
+        "{source:?}"
+    );
 }

@@ -131,6 +131,7 @@ pub(super) fn replicate(w: &Wedge) -> Replicated {
         facet_sector,
         on_mirror_a: w.flags.iter().map(|f| f & ON_A != 0).collect(),
         on_mirror_b: w.flags.iter().map(|f| f & ON_B != 0).collect(),
+        sector_vertices: sector_ids,
     };
     Replicated {
         positions,

@@ -73,18 +73,24 @@ fn solid_gauge(
     }
 }
 
-/// The gauge and the step frames of `mode` (see [`StepMode`]) on `surface` at `x`.
+/// The gauge and the step frames of `mode` (see [`StepMode`]) on `surface` at `x`; the orbits
+/// of the symmetric modes from `symmetry` if given, else found from the positions (a surface
+/// not built with a known symmetry).
 fn add_step_mode(
     problem: &mut Problem,
     surface: &Surface,
     x: &[f64],
     mode: StepMode,
+    symmetry: Option<&MirrorSymmetry>,
 ) -> Result<(), MinimizeError> {
     let n = surface.n_vertices();
     match mode {
         StepMode::FullCoordinates => problem.fix(&rigid_body_gauge(x, 3)?)?,
         StepMode::NormalFluidMirrored => {
-            let symmetry = MirrorSymmetry::detect(surface.positions(), 1e-9)?;
+            let symmetry = match symmetry {
+                Some(s) => s.clone(),
+                None => MirrorSymmetry::detect(surface.positions(), 1e-9)?,
+            };
             // Symmetry leaves only the translation along z.
             let z: Vec<f64> = (0..3 * n)
                 .map(|i| if i % 3 == 2 { 1.0 } else { 0.0 })
@@ -103,7 +109,10 @@ fn add_step_mode(
             }))?;
         }
         StepMode::NormalFluidHalfTurn => {
-            let images = half_turn_images(surface.positions(), 1e-9)?;
+            let images = match symmetry {
+                Some(s) => s.half_turn_images(),
+                None => half_turn_images(surface.positions(), 1e-9)?,
+            };
             let frames = NormalFrames::on(surface);
             let mut gauge = solid_gauge(x, &frames)?;
             // Translations x, y, z, then rotations about x, y, z: the half turn keeps the
@@ -165,6 +174,9 @@ pub struct VesicleProblem {
     /// The term τ·A\_fluid of the tension ensemble, which replaces the fluid-area
     /// constraint ([`crate::TensionProblem`]); `None` in the v̄ ensemble.
     fluid_tension: Option<usize>,
+    /// The mesh's mirror symmetry, where it is known from the mesh's construction
+    /// ([`Self::with_symmetry`]); `None`: the symmetric step modes find it from the positions.
+    symmetry: Option<MirrorSymmetry>,
 }
 
 impl std::fmt::Debug for VesicleProblem {
@@ -205,7 +217,51 @@ impl VesicleProblem {
         reduced_volume: f64,
         mode: StepMode,
     ) -> Result<Self, MinimizeError> {
-        Self::build(surface, reference, p, reduced_volume, mode, None)
+        Self::build(surface, reference, p, reduced_volume, mode, None, None)
+    }
+
+    /// As [`Self::with_step_mode`] on a mesh whose mirror symmetry is known (for a composite
+    /// mesh, from its construction: [`MirrorSymmetry::of_mesh`]); the symmetric step modes
+    /// then take their orbits from `symmetry` instead of finding them from the positions
+    /// (which a state with coinciding vertices would defeat).
+    ///
+    /// ```
+    /// use minimize::{vesicle::MirrorSymmetry, StepMode, VesicleProblem};
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.0, 0.08, 300)).unwrap();
+    /// let symmetry = MirrorSymmetry::of_mesh(&c).unwrap();
+    /// let p = elastic::Parameters::default();
+    /// let v = VesicleProblem::with_symmetry(&c.surface, &c.reference_positions, &p, 0.9,
+    ///     StepMode::NormalFluidMirrored, symmetry).unwrap();
+    /// assert_eq!(v.step_mode(), StepMode::NormalFluidMirrored);
+    /// ```
+    pub fn with_symmetry(
+        surface: &Surface,
+        reference: &[Vector3<f64>],
+        p: &Parameters,
+        reduced_volume: f64,
+        mode: StepMode,
+        symmetry: MirrorSymmetry,
+    ) -> Result<Self, MinimizeError> {
+        if symmetry.images.len() != surface.n_vertices() {
+            return Err(MinimizeError::InvalidInput {
+                field: "mirror symmetry",
+                value: format!(
+                    "{} vertices (the surface has {})",
+                    symmetry.images.len(),
+                    surface.n_vertices()
+                ),
+                expected: "the symmetry of this surface's mesh",
+            });
+        }
+        Self::build(
+            surface,
+            reference,
+            p,
+            reduced_volume,
+            mode,
+            None,
+            Some(symmetry),
+        )
     }
 
     /// As [`Self::with_step_mode`]; with `fluid_tension` = Some(τ) the fluid area is not held
@@ -217,6 +273,7 @@ impl VesicleProblem {
         reduced_volume: f64,
         mode: StepMode,
         fluid_tension: Option<f64>,
+        symmetry: Option<MirrorSymmetry>,
     ) -> Result<Self, MinimizeError> {
         if !(reduced_volume > 0.0 && reduced_volume <= 1.0) {
             return Err(MinimizeError::InvalidInput {
@@ -304,7 +361,7 @@ impl VesicleProblem {
             v_target,
         )?;
         problem.add_term("fold guard", Box::new(FoldGuard::new(surface)), 0.0)?;
-        add_step_mode(&mut problem, surface, &x, mode)?;
+        add_step_mode(&mut problem, surface, &x, mode, symmetry.as_ref())?;
         let mut star = vec![0.0; n];
         mesh::geometry::vertex_star_areas(surface.positions(), surface.topology(), &mut star);
         let metric: Vec<f64> = star.iter().flat_map(|a| [a / 3.0; 3]).collect();
@@ -322,6 +379,7 @@ impl VesicleProblem {
             parameters: *p,
             mode,
             fluid_tension,
+            symmetry,
         })
     }
 
@@ -391,7 +449,16 @@ impl VesicleProblem {
                 reason: e.to_string(),
             })?;
         let p = &self.parameters;
-        let mut out = Self::build(&surface, &self.reference, p, 0.5, mode, fluid_tension)?;
+        let symmetry = self.symmetry.clone();
+        let mut out = Self::build(
+            &surface,
+            &self.reference,
+            p,
+            0.5,
+            mode,
+            fluid_tension,
+            symmetry,
+        )?;
         let held = self.problem.constraints();
         if self.strain.is_some() {
             out.problem

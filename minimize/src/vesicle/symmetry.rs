@@ -5,7 +5,9 @@ use nalgebra::Vector3;
 
 use crate::error::MinimizeError;
 
-/// The D2 mirror symmetry (x → −x, y → −y) of a mesh, found from its positions.
+/// The D2 mirror symmetry (x → −x, y → −y) of a mesh: from the composite mesh's construction
+/// ([`MirrorSymmetry::of_mesh`]), or found from the positions of any other mesh
+/// ([`MirrorSymmetry::detect`]).
 #[derive(Debug, Clone)]
 pub struct MirrorSymmetry {
     pub(crate) owner: Vec<u32>,
@@ -51,6 +53,35 @@ impl MirrorSymmetry {
                 }
             }
         }
+        Self::from_images(images)
+    }
+
+    /// The symmetry the composite mesh `mesh` was built with (its 12 wedge images,
+    /// [`mesh::WedgeSymmetry::mirror_images`]); no positions are compared.
+    ///
+    /// ```
+    /// use minimize::vesicle::MirrorSymmetry;
+    /// let c = mesh::composite_vesicle(&mesh::CompositeSpec::new(1.4, 0.04, 600)).unwrap();
+    /// let m = MirrorSymmetry::of_mesh(&c).unwrap();
+    /// assert!(m.representatives() * 4 >= c.surface.n_vertices());
+    /// ```
+    pub fn of_mesh(mesh: &mesh::CompositeMesh) -> Result<Self, MinimizeError> {
+        let images = mesh.symmetry.mirror_images();
+        let n = mesh.surface.n_vertices();
+        if images.len() != n || images.iter().flatten().any(|&w| w as usize >= n) {
+            return Err(MinimizeError::InvalidInput {
+                field: "mesh symmetry",
+                value: format!("{} images for {n} vertices", images.len()),
+                expected: "one image triple per vertex, each a vertex of the mesh",
+            });
+        }
+        Self::from_images(images)
+    }
+
+    /// The orbits, representatives and signs from each vertex's images under x → −x, y → −y
+    /// and both; an error if they are not a group action.
+    fn from_images(images: Vec<[u32; 3]>) -> Result<Self, MinimizeError> {
+        let n = images.len();
         let mut owner = vec![0u32; n];
         let mut signs = vec![[1.0, 1.0]; n];
         for v in 0..n {
@@ -83,6 +114,11 @@ impl MirrorSymmetry {
             on_x_plane,
             on_y_plane,
         })
+    }
+
+    /// The image of every vertex under the half turn (x, y, z) → (−x, −y, z).
+    pub(crate) fn half_turn_images(&self) -> Vec<u32> {
+        self.images.iter().map(|i| i[2]).collect()
     }
 
     /// Makes `positions` exactly symmetric: each vertex becomes the average of its own
@@ -218,4 +254,28 @@ pub(crate) fn half_turn_images(
                 })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MirrorSymmetry;
+
+    #[test]
+    fn the_construction_gives_the_images_found_from_the_positions() {
+        for (alpha, phi_s, facets) in [(1.0, 0.08, 300), (2.1, 0.02, 600), (3.5, 0.08, 1200)] {
+            let spec = mesh::CompositeSpec::new(alpha, phi_s, facets);
+            let c = mesh::composite_vesicle(&spec).unwrap();
+            let built = MirrorSymmetry::of_mesh(&c).unwrap();
+            let found = MirrorSymmetry::detect(c.surface.positions(), 1e-9).unwrap();
+            assert_eq!(built.images, found.images, "alpha {alpha}, phi_s {phi_s}");
+            assert_eq!(built.owner, found.owner);
+            assert_eq!(built.signs, found.signs);
+            assert_eq!(built.on_x_plane, found.on_x_plane);
+            assert_eq!(built.on_y_plane, found.on_y_plane);
+            assert_eq!(
+                built.half_turn_images(),
+                super::half_turn_images(c.surface.positions(), 1e-9).unwrap()
+            );
+        }
+    }
 }

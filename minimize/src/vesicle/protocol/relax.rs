@@ -12,6 +12,7 @@ use crate::vesicle::{StepMode, VesicleProblem};
 
 use super::stages::{full_space_check, young_of, Continuation, CONVEXIFIED_FAILED_STAGE_BUDGET};
 use super::{Polish, Progress, Protocol, Relaxation, Stage, Start};
+use crate::vesicle::MirrorSymmetry;
 
 /// Runs [`Protocol`]: mesh, volume ramp, stiffness ramp, final converged run.
 ///
@@ -130,8 +131,7 @@ pub fn relax_composite_from(
     // the polished state) and keeps the lower of the two ([`polish_saddle`]).
     let mut carried_polish = None;
     if mirrored {
-        let symmetry =
-            crate::vesicle::MirrorSymmetry::detect(mesh.surface.positions(), MIRROR_TOLERANCE)?;
+        let symmetry = MirrorSymmetry::of_mesh(&mesh)?;
         symmetry.symmetrize(&mut positions);
         let polished_half_turn = coarse
             .polish
@@ -175,9 +175,6 @@ pub fn relax_composite_from(
         result => result,
     }
 }
-
-/// Distance within which generated vertices are each other's mirror images.
-const MIRROR_TOLERANCE: f64 = 1e-9;
 
 /// [`relax_composite`] on a generated mesh, from `positions` if given (else
 /// [`Protocol::start`]); `start` is when the caller began (the reported wall time).
@@ -361,7 +358,7 @@ fn polish_saddle(
 }
 
 /// One run of the protocol on `mesh` (mirror planes of the symmetric step mode: x = 0
-/// and y = 0).
+/// and y = 0, the mesh's own from its construction).
 fn relax_on(
     protocol: &Protocol,
     mesh: CompositeMesh,
@@ -392,12 +389,14 @@ fn relax_on(
         })?;
     let v0 = surface.reduced_volume();
     observer(Progress::Setup("energy terms and constraints"));
-    let mut problem = VesicleProblem::with_step_mode(
+    // The mirror symmetry from the mesh's construction, whatever the start's positions.
+    let mut problem = VesicleProblem::with_symmetry(
         &surface,
         &mesh.reference_positions,
         &params,
         v0.min(1.0),
         protocol.step_mode,
+        MirrorSymmetry::of_mesh(&mesh)?,
     )?;
     // The areas of the generated mesh define the problem (φs exact, A = 4π).
     let fluid_area = mesh.surface.region_area(mesh::Region::Fluid);
