@@ -75,12 +75,14 @@ pub enum MinimizeError {
         last: Box<State>,
     },
     /// The configuration became invalid (for a mesh: an inverted facet).
-    #[error("invalid configuration at iteration {iteration}: {reason}")]
+    #[error("invalid configuration at iteration {iteration}: {source}")]
     Tangled {
         /// Iteration at which it was seen.
         iteration: usize,
-        /// The problem's explanation (for a mesh: which facet inverted).
-        reason: String,
+        /// The function that rejected it and why (for a mesh: the fold guard, with the
+        /// vesicle's `FoldError` naming the facet).
+        #[source]
+        source: FunctionError,
         /// Last accepted state.
         last: Box<State>,
     },

@@ -479,9 +479,9 @@ fn failures_are_typed_errors_with_last_state() {
             h.fill(2.0);
             Ok(())
         }
-        fn check(&self, x: &[f64]) -> Result<(), String> {
+        fn check(&self, x: &[f64]) -> Result<(), EvaluationError> {
             if x[0] < 0.0 {
-                Err(format!("facet 0 inverted (x = {})", x[0]))
+                Err(format!("facet 0 inverted (x = {})", x[0]).into())
             } else {
                 Ok(())
             }

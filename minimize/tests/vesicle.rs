@@ -116,7 +116,16 @@ fn folded_vesicle_is_a_tangled_error() {
     let x = elastic::flatten(surface.positions());
     let mut solver = Minimizer::new(&v.problem, Settings::default()).unwrap();
     match solver.minimize(&v.problem, &x) {
-        Err(minimize::MinimizeError::Tangled { reason, .. }) => assert!(reason.contains("fold")),
+        Err(minimize::MinimizeError::Tangled { source, .. }) => {
+            assert_eq!(source.name, "fold guard");
+            assert!(
+                matches!(
+                    source.downcast_ref::<minimize::vesicle::FoldError>(),
+                    Some(minimize::vesicle::FoldError::Fold { .. })
+                ),
+                "{source}"
+            );
+        }
         other => panic!("expected Tangled, got {:?}", other.map(|o| o.state.energy)),
     }
 }

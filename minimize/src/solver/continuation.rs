@@ -98,8 +98,8 @@ impl Minimizer {
             ));
         }
         // A folded start stays folded whatever the targets.
-        if let Err(reason) = problem.check(x) {
-            return Err(self.fail(Failure::Tangled(reason), 0, self.at(problem, x, 0)?));
+        if let Err(source) = problem.check(x) {
+            return Err(self.fail(Failure::Tangled(source), 0, self.at(problem, x, 0)?));
         }
         let outer = self.settings.clone();
         // Loose intermediate minima: the shape only has to stay smooth on the way.

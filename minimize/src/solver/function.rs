@@ -126,9 +126,10 @@ pub trait SmoothFunction: Send + Sync {
     ) -> Result<(), EvaluationError> {
         self.weighted_hessian_values(x, weights, h)
     }
-    /// `Err(reason)` if `x` is not an admissible configuration (for a mesh: an
-    /// inverted or degenerate facet). The line search backs off from such points.
-    fn check(&self, _x: &[f64]) -> Result<(), String> {
+    /// `Err(why)` if `x` is not an admissible configuration (for a mesh: an inverted or
+    /// degenerate facet). The line search backs off from such points; a start that is not
+    /// admissible is [`crate::MinimizeError::Tangled`], with this error as its source.
+    fn check(&self, _x: &[f64]) -> Result<(), EvaluationError> {
         Ok(())
     }
 }

@@ -92,7 +92,7 @@ impl std::fmt::Debug for Minimizer {
 pub(crate) enum Failure {
     Restoration(f64, usize),
     Function(FunctionError),
-    Tangled(String),
+    Tangled(FunctionError),
     NonFinite(&'static str),
 }
 
@@ -405,9 +405,9 @@ impl Minimizer {
                 iteration,
                 last: Some(last),
             },
-            Failure::Tangled(reason) => MinimizeError::Tangled {
+            Failure::Tangled(source) => MinimizeError::Tangled {
                 iteration,
-                reason,
+                source,
                 last,
             },
             Failure::NonFinite(what) => MinimizeError::NonFinite {

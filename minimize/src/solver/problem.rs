@@ -384,16 +384,16 @@ impl Problem {
     }
 
     /// The first `Err` of any function's [`SmoothFunction::check`].
-    pub fn check(&self, x: &[f64]) -> Result<(), String> {
+    pub fn check(&self, x: &[f64]) -> Result<(), FunctionError> {
         for t in &self.terms {
             t.function
                 .check(x)
-                .map_err(|e| format!("{}: {e}", t.name))?;
+                .map_err(|e| FunctionError::new(&t.name, e))?;
         }
         for c in &self.constraints {
             c.function
                 .check(x)
-                .map_err(|e| format!("{}: {e}", c.name))?;
+                .map_err(|e| FunctionError::new(&c.name, e))?;
         }
         Ok(())
     }

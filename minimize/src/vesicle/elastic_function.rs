@@ -150,19 +150,48 @@ impl SmoothFunction for FoldGuard {
     fn hessian_values(&self, _x: &[f64], _h: &mut [f64]) -> Result<(), EvaluationError> {
         Ok(())
     }
-    fn check(&self, x: &[f64]) -> Result<(), String> {
+    fn check(&self, x: &[f64]) -> Result<(), EvaluationError> {
         for (f, _) in self.triangles.iter().enumerate() {
             let n = self.normal(x, f);
             if !(n.norm() > 1e-300) {
-                return Err(format!("facet {f} is degenerate"));
+                return Err(FoldError::Degenerate { facet: f }.into());
             }
         }
         for (e, &[l, r]) in self.edge_facets.iter().enumerate() {
             let (nl, nr) = (self.normal(x, l as usize), self.normal(x, r as usize));
             if nl.dot(&nr) < 0.0 {
-                return Err(format!("fold at edge {e} (facets {l}, {r} inverted)"));
+                return Err(FoldError::Fold {
+                    edge: e,
+                    facets: [l, r],
+                }
+                .into());
             }
         }
         Ok(())
     }
+}
+
+/// Why [`FoldGuard`] rejects a configuration.
+///
+/// ```
+/// use minimize::vesicle::FoldError;
+/// let e = FoldError::Fold { edge: 3, facets: [1, 2] };
+/// assert_eq!(e.to_string(), "fold at edge 3 (facets 1, 2 inverted)");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum FoldError {
+    /// A facet has (numerically) zero area.
+    #[error("facet {facet} is degenerate")]
+    Degenerate {
+        /// The facet.
+        facet: usize,
+    },
+    /// The normals of the two facets of an edge are more than 90° apart.
+    #[error("fold at edge {edge} (facets {}, {} inverted)", facets[0], facets[1])]
+    Fold {
+        /// The edge.
+        edge: usize,
+        /// Its two facets.
+        facets: [u32; 2],
+    },
 }

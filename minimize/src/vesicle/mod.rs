@@ -10,7 +10,8 @@
 //!   ([`crate::rigid_body_gauge`]); the inertia-control metric M is the lumped vertex
 //!   area (star area / 3); a [`FoldGuard`] rejects trial configurations with a
 //!   degenerate facet or a fold (adjacent facet normals more than 90° apart), which
-//!   the line search then backs away from (typed error `Tangled` at the start).
+//!   the line search then backs away from (at the start, `MinimizeError::Tangled` with a
+//!   [`FoldError`] naming the facet or edge).
 //!
 //! Tangential modes: in the fluid the energy barely changes when vertices slide along
 //! the surface, and the discrete star_perp energy even decreases slightly by sliding
@@ -35,7 +36,7 @@ mod symmetry;
 pub mod tension_ensemble;
 pub(crate) mod tension_protocol;
 
-pub use elastic_function::{ElasticFunction, FoldGuard};
+pub use elastic_function::{ElasticFunction, FoldError, FoldGuard};
 pub use frames::{HalfTurnFrames, MirrorFrames, NormalFrames};
 pub use problem::{StepMode, VesicleProblem, VesicleReport};
 pub use symmetry::MirrorSymmetry;
