@@ -100,12 +100,10 @@ pub enum MinimizeError {
         /// Last accepted state.
         last: Box<State>,
     },
-    /// The composite mesh could not be built (from `mesh`).
-    #[error("mesh: {reason}")]
-    Mesh {
-        /// `mesh`'s message.
-        reason: String,
-    },
+    /// The mesh could not be built, or take the given positions (`mesh`'s error).
+    #[cfg(feature = "vesicle")]
+    #[error("mesh: {0}")]
+    Mesh(#[from] mesh::MeshError),
     /// A continuation stage (volume ramp or stiffness ramp) could not advance even
     /// with its smallest allowed increment.
     #[error("{stage} continuation stuck at {reached} (next {attempted}): {source}")]
@@ -132,7 +130,9 @@ impl MinimizeError {
             | Self::NotConverged { last, .. } => Some(last),
             Self::ContinuationFailed { source, .. } => source.last_state(),
             Self::Function { last, .. } => last.as_deref(),
-            Self::InvalidInput { .. } | Self::BadFunction { .. } | Self::Mesh { .. } => None,
+            Self::InvalidInput { .. } | Self::BadFunction { .. } => None,
+            #[cfg(feature = "vesicle")]
+            Self::Mesh(_) => None,
         }
     }
 }

@@ -92,7 +92,13 @@ fn bad_protocol_inputs_are_typed_errors() {
     assert!(e.to_string().contains("polish_iterations"), "{e}");
     let bad_mesh = mesh::CompositeSpec::new(1.0, 0.08, 10);
     let e = relax_composite(&Protocol::new(bad_mesh, 1e-3, 0.4, 0.9), &mut |_| {}).unwrap_err();
-    assert!(matches!(e, minimize::MinimizeError::Mesh { .. }), "{e}");
+    // mesh's own error, typed, as the source.
+    assert!(matches!(e, minimize::MinimizeError::Mesh(_)), "{e}");
+    let source = std::error::Error::source(&e).expect("the mesh error");
+    assert!(
+        source.downcast_ref::<mesh::MeshError>().is_some(),
+        "{source}"
+    );
 }
 
 #[test]

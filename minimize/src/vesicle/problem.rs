@@ -445,9 +445,7 @@ impl VesicleProblem {
             .collect();
         surface
             .set_positions(&positions)
-            .map_err(|e| MinimizeError::Mesh {
-                reason: e.to_string(),
-            })?;
+            .map_err(MinimizeError::Mesh)?;
         let p = &self.parameters;
         let symmetry = self.symmetry.clone();
         let mut out = Self::build(

@@ -406,9 +406,7 @@ fn relax_fluid(
     reduced_volume: f64,
 ) -> Result<(mesh::Surface, VesicleProblem, minimize::Outcome), minimize::MinimizeError> {
     let frequency = ((facets as f64 / 20.0).sqrt().round() as u32).max(2);
-    let mesh_err = |e: mesh::MeshError| minimize::MinimizeError::Mesh {
-        reason: e.to_string(),
-    };
+    let mesh_err = minimize::MinimizeError::Mesh;
     let t0 = Instant::now();
     eprintln!("[vesicle] meshing");
     let mut surface = mesh::geodesic_sphere(frequency).map_err(mesh_err)?;

@@ -34,9 +34,7 @@ pub fn relax_composite(
     protocol.validate()?;
     let start = Instant::now();
     observer(Progress::Setup("meshing"));
-    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
-        reason: e.to_string(),
-    })?;
+    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(MinimizeError::Mesh)?;
     relax_mesh(protocol, mesh, None, None, start, observer)
 }
 
@@ -96,9 +94,7 @@ pub fn relax_composite_from(
     }
     let start = Instant::now();
     observer(Progress::Setup("meshing"));
-    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(|e| MinimizeError::Mesh {
-        reason: e.to_string(),
-    })?;
+    let mesh = mesh::composite_vesicle(&protocol.spec).map_err(MinimizeError::Mesh)?;
     observer(Progress::Setup("carrying the coarse state onto the mesh"));
     // The mirror-symmetric state where the fine run is mirror-reduced: a polished coarse state
     // breaks the symmetry, and its average over the mirror images is no relaxed shape (measured:
@@ -121,9 +117,7 @@ pub fn relax_composite_from(
             mesh.surface.positions(),
             mesh::transfer::Interpolation::Phong,
         )
-        .map_err(|e| MinimizeError::Mesh {
-            reason: e.to_string(),
-        })
+        .map_err(MinimizeError::Mesh)
     };
     let mut positions = carry(coarse_x)?;
     // Where the coarse mirror-symmetric state was polished to a lower full-space minimum, the
@@ -384,9 +378,7 @@ fn relax_on(
     let mut surface = mesh.surface.clone();
     surface
         .set_positions(&positions)
-        .map_err(|e| MinimizeError::Mesh {
-            reason: e.to_string(),
-        })?;
+        .map_err(MinimizeError::Mesh)?;
     let v0 = surface.reduced_volume();
     observer(Progress::Setup("energy terms and constraints"));
     // The mirror symmetry from the mesh's construction, whatever the start's positions.
