@@ -1,5 +1,6 @@
 //! The one error type of the crate.
 
+use crate::solver::FunctionError;
 use crate::solver::State;
 
 /// Everything that can go wrong when building or minimising a [`crate::Problem`].
@@ -25,6 +26,17 @@ pub enum MinimizeError {
         name: String,
         /// What is wrong.
         reason: String,
+    },
+    /// A function could not be evaluated (its error, typed, in `source`).
+    #[error("evaluation failed at iteration {iteration}: {source}")]
+    Function {
+        /// The failing function's name and error.
+        #[source]
+        source: FunctionError,
+        /// Iteration at which it failed (0: before the first).
+        iteration: usize,
+        /// Last accepted state, if the failure happened during a run.
+        last: Option<Box<State>>,
     },
     /// Energy, gradient, Hessian or constraint became NaN or infinite.
     #[error("non-finite {what} at iteration {iteration}")]
@@ -63,12 +75,14 @@ pub enum MinimizeError {
         last: Box<State>,
     },
     /// The configuration became invalid (for a mesh: an inverted facet).
-    #[error("invalid configuration at iteration {iteration}: {reason}")]
+    #[error("invalid configuration at iteration {iteration}: {source}")]
     Tangled {
         /// Iteration at which it was seen.
         iteration: usize,
-        /// The problem's explanation (for a mesh: which facet inverted).
-        reason: String,
+        /// The function that rejected it and why (for a mesh: the fold guard, with the
+        /// vesicle's `FoldError` naming the facet).
+        #[source]
+        source: FunctionError,
         /// Last accepted state.
         last: Box<State>,
     },
@@ -86,12 +100,10 @@ pub enum MinimizeError {
         /// Last accepted state.
         last: Box<State>,
     },
-    /// The composite mesh could not be built (from `mesh`).
-    #[error("mesh: {reason}")]
-    Mesh {
-        /// `mesh`'s message.
-        reason: String,
-    },
+    /// The mesh could not be built, or take the given positions (`mesh`'s error).
+    #[cfg(feature = "vesicle")]
+    #[error("mesh: {0}")]
+    Mesh(#[from] mesh::MeshError),
     /// A continuation stage (volume ramp or stiffness ramp) could not advance even
     /// with its smallest allowed increment.
     #[error("{stage} continuation stuck at {reached} (next {attempted}): {source}")]
@@ -117,7 +129,33 @@ impl MinimizeError {
             | Self::Tangled { last, .. }
             | Self::NotConverged { last, .. } => Some(last),
             Self::ContinuationFailed { source, .. } => source.last_state(),
-            Self::InvalidInput { .. } | Self::BadFunction { .. } | Self::Mesh { .. } => None,
+            Self::Function { last, .. } => last.as_deref(),
+            Self::InvalidInput { .. } | Self::BadFunction { .. } => None,
+            #[cfg(feature = "vesicle")]
+            Self::Mesh(_) => None,
+        }
+    }
+}
+
+impl From<FunctionError> for MinimizeError {
+    /// A failed evaluation outside a run (no iteration, no last state).
+    fn from(source: FunctionError) -> Self {
+        Self::Function {
+            source,
+            iteration: 0,
+            last: None,
+        }
+    }
+}
+
+impl MinimizeError {
+    /// The failed evaluation behind this error (directly, or behind a failed
+    /// continuation), if there is one.
+    pub fn function_error(&self) -> Option<&FunctionError> {
+        match self {
+            Self::Function { source, .. } => Some(source),
+            Self::ContinuationFailed { source, .. } => source.function_error(),
+            _ => None,
         }
     }
 }

@@ -92,7 +92,13 @@ fn bad_protocol_inputs_are_typed_errors() {
     assert!(e.to_string().contains("polish_iterations"), "{e}");
     let bad_mesh = mesh::CompositeSpec::new(1.0, 0.08, 10);
     let e = relax_composite(&Protocol::new(bad_mesh, 1e-3, 0.4, 0.9), &mut |_| {}).unwrap_err();
-    assert!(matches!(e, minimize::MinimizeError::Mesh { .. }), "{e}");
+    // mesh's own error, typed, as the source.
+    assert!(matches!(e, minimize::MinimizeError::Mesh(_)), "{e}");
+    let source = std::error::Error::source(&e).expect("the mesh error");
+    assert!(
+        source.downcast_ref::<mesh::MeshError>().is_some(),
+        "{source}"
+    );
 }
 
 #[test]
@@ -200,7 +206,7 @@ fn branch_tension_equals_the_fluid_area_multiplier() {
     assert_eq!(r.problem.fluid_area_target(), before.0);
     assert_eq!(r.outcome.state.energy, before.1);
     assert_eq!(r.outcome.state.x, before.2);
-    assert_eq!(r.problem.problem.energy(&before.2), before.1);
+    assert_eq!(r.problem.problem.energy(&before.2).unwrap(), before.1);
     // A step outside (0, 0.01] is a typed error naming the field.
     for h in [0.0, -1e-4, 0.5, f64::NAN] {
         let e = r
@@ -234,7 +240,16 @@ fn a_failed_convexified_first_attempt_runs_again_with_the_exact_volume_stage() {
         .exact_fallback
         .as_deref()
         .expect("the first attempt failed");
-    assert!(why.contains("Young modulus continuation stuck"), "{why}");
+    assert!(
+        matches!(
+            why,
+            minimize::MinimizeError::ContinuationFailed {
+                stage: "Young modulus",
+                ..
+            }
+        ),
+        "{why}"
+    );
     assert_eq!(volume_stages, 2, "two attempts, one volume stage each");
     assert_converged_minimum(&r, 0.08, 0.1, "after the fallback");
     // The default protocol needs no fallback on this mesh.

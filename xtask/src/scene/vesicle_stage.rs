@@ -516,7 +516,7 @@ fn relaxed_composite(
     let relaxed = Relaxed {
         surface: r.mesh.surface.clone(),
         x: r.outcome.state.x.clone(),
-        exact_fallback: r.exact_fallback.clone(),
+        exact_fallback: r.exact_fallback.as_ref().map(|e| e.to_string()),
         reduced_tension: r.reduced_tension().ok(),
         grand_energy_over_8pi_b: None,
         report: r.report,
@@ -591,9 +591,7 @@ fn relax_fluid(
     reduced_volume: f64,
 ) -> Result<(mesh::Surface, VesicleProblem, minimize::Outcome), minimize::MinimizeError> {
     let frequency = ((facets as f64 / 20.0).sqrt().round() as u32).max(2);
-    let mesh_err = |e: mesh::MeshError| minimize::MinimizeError::Mesh {
-        reason: e.to_string(),
-    };
+    let mesh_err = minimize::MinimizeError::Mesh;
     let t0 = Instant::now();
     eprintln!("[vesicle] meshing");
     let mut surface = mesh::geodesic_sphere(frequency).map_err(mesh_err)?;

@@ -2,7 +2,7 @@
 //! re-minimisation, and whether the same energy is reached.
 
 use crate::error::MinimizeError;
-use crate::problem::Problem;
+use crate::solver::problem::Problem;
 use crate::solver::{Minimizer, Outcome};
 
 /// Result of one jiggle: the energies before and after and the re-minimised outcome.
@@ -61,7 +61,7 @@ impl Minimizer {
             });
         }
         self.check_shape(problem, x)?;
-        let energy_before = problem.energy(x);
+        let energy_before = problem.energy(x)?;
         let mut rng = SplitMix64::new(seed);
         let mut xt = x.to_vec();
         for (i, fixed) in problem.fixed().iter().enumerate() {
