@@ -11,3 +11,4 @@ mod render;
 mod report;
 pub mod scene;
 pub mod shard;
+pub mod work_precision_minimizer;

@@ -29,8 +29,8 @@ enum Command {
     Scene(SceneArgs),
     /// The paper's figures, their data and REPORT.md.
     ReproduceFigures(ReproduceArgs),
-    /// Error against run time of the tension solvers (markdown, CSV, plot).
-    WorkPrecision(OutArgs),
+    /// Error against run time of the tension solvers and of the minimiser (markdown, CSV, plot).
+    WorkPrecision(WorkPrecisionArgs),
     /// Our energies and gradients next to Surface Evolver's on identical meshes.
     CompareEvolver(OutArgs),
     /// Our minimiser and Surface Evolver's relaxation side by side.
@@ -102,6 +102,25 @@ struct OutArgs {
 }
 
 #[derive(Debug, Args)]
+struct WorkPrecisionArgs {
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    out: PathBuf,
+    /// Only the minimiser's report.
+    #[arg(long)]
+    minimizer_only: bool,
+    /// Only the tension solvers' report.
+    #[arg(long)]
+    tension_only: bool,
+    /// The minimiser on one grid point (α = 1, φs = 0.08, v̄ = 0.985) instead of twelve.
+    #[arg(long)]
+    quick: bool,
+    /// No Surface Evolver rows in the minimiser's report.
+    #[arg(long)]
+    no_evolver: bool,
+}
+
+#[derive(Debug, Args)]
 struct MinimizerArgs {
     /// Output folder (created if needed; default `figures`).
     #[arg(long, value_name = "DIR")]
@@ -141,7 +160,15 @@ fn run(command: Command) -> Result<(), XtaskError> {
             }
             figures::reproduce(&figures::Options::parse(&args)?)
         }
-        Command::WorkPrecision(a) => peers::work_precision(&a.out),
+        Command::WorkPrecision(a) => peers::work_precision(
+            &a.out,
+            &peers::WorkPrecisionOptions::from_flags(
+                a.minimizer_only,
+                a.tension_only,
+                a.quick,
+                a.no_evolver,
+            )?,
+        ),
         Command::CompareEvolver(a) => peers::compare_evolver(&a.out),
         Command::CompareMinimizer(a) => {
             let mut args = Vec::new();

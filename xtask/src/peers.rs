@@ -11,6 +11,7 @@ use crate::{
     error::XtaskError,
     output::{prepare_dir, write_atomic},
     plot::{Chart, Draw, Figure, Series, PALETTE},
+    work_precision_minimizer::{write_minimizer_work_precision, Config as MinimizerConfig},
 };
 
 /// Parses `[--out DIR]` (default `figures`).
@@ -24,10 +25,78 @@ pub fn out_dir(args: &[String]) -> Result<PathBuf, XtaskError> {
     }
 }
 
-/// `cargo xtask work-precision`: writes `work_precision_tension.{md,csv,png,svg}`.
-pub fn work_precision(out: &Path) -> Result<(), XtaskError> {
+/// What `cargo xtask work-precision` runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkPrecisionOptions {
+    /// The tension solvers' report (`work_precision_tension.*`).
+    pub tension: bool,
+    /// The minimiser's report (`work_precision_minimizer.*`) and its configuration.
+    pub minimizer: Option<MinimizerConfig>,
+}
+
+impl WorkPrecisionOptions {
+    /// The options of the command-line flags `--minimizer-only`, `--tension-only`, `--quick` (the minimiser on
+    /// one point) and `--no-evolver` (no Surface Evolver rows).
+    ///
+    /// ```
+    /// use xtask::peers::WorkPrecisionOptions;
+    /// let o = WorkPrecisionOptions::from_flags(true, false, true, true).unwrap();
+    /// assert!(!o.tension);
+    /// let m = o.minimizer.unwrap();
+    /// assert_eq!(m.points.len(), 1);
+    /// assert!(!m.evolver);
+    /// assert!(WorkPrecisionOptions::from_flags(true, true, false, false).is_err());
+    /// ```
+    pub fn from_flags(
+        minimizer_only: bool,
+        tension_only: bool,
+        quick: bool,
+        no_evolver: bool,
+    ) -> Result<Self, XtaskError> {
+        if minimizer_only && tension_only {
+            return Err(XtaskError::Usage(
+                "`--minimizer-only` and `--tension-only` exclude each other: give at most one"
+                    .into(),
+            ));
+        }
+        if tension_only && (quick || no_evolver) {
+            return Err(XtaskError::Usage(
+                "`--quick` and `--no-evolver` apply to the minimiser, which `--tension-only` leaves out".into(),
+            ));
+        }
+        let minimizer = (!tension_only).then(|| {
+            let mut c = if quick {
+                MinimizerConfig::quick()
+            } else {
+                MinimizerConfig::grid()
+            };
+            c.evolver = !no_evolver;
+            c
+        });
+        Ok(Self {
+            tension: !minimizer_only,
+            minimizer,
+        })
+    }
+}
+
+/// `cargo xtask work-precision`: writes `work_precision_tension.{md,csv,png,svg}` and
+/// `work_precision_minimizer.{md,csv,png,svg}` (see [`crate::work_precision_minimizer`]), as `options` asks.
+pub fn work_precision(out: &Path, options: &WorkPrecisionOptions) -> Result<(), XtaskError> {
     prepare_dir(out)?;
-    write_work_precision(out).map(|_| ())
+    if options.tension {
+        write_work_precision(out)?;
+    }
+    if let Some(config) = &options.minimizer {
+        let start = Instant::now();
+        write_minimizer_work_precision(config, out)?;
+        eprintln!(
+            "wrote {}/work_precision_minimizer.{{md,csv,png,svg}} in {:.1} s",
+            out.display(),
+            start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
 }
 
 /// Computes the tension work-precision report, writes its files into `out` and returns its markdown.
