@@ -118,6 +118,9 @@ struct WorkPrecisionArgs {
     /// No Surface Evolver rows in the minimiser's report.
     #[arg(long)]
     no_evolver: bool,
+    /// Only the minimiser's grid points at this reduced volume (0.985 or 0.997).
+    #[arg(long, value_name = "V")]
+    reduced_volume: Option<f64>,
 }
 
 #[derive(Debug, Args)]
@@ -167,6 +170,7 @@ fn run(command: Command) -> Result<(), XtaskError> {
                 a.tension_only,
                 a.quick,
                 a.no_evolver,
+                a.reduced_volume,
             )?,
         ),
         Command::CompareEvolver(a) => peers::compare_evolver(&a.out),

@@ -36,22 +36,26 @@ pub struct WorkPrecisionOptions {
 
 impl WorkPrecisionOptions {
     /// The options of the command-line flags `--minimizer-only`, `--tension-only`, `--quick` (the minimiser on
-    /// one point) and `--no-evolver` (no Surface Evolver rows).
+    /// one point), `--no-evolver` (no Surface Evolver rows) and `--reduced-volume V` (the grid points at v̄ = V).
     ///
     /// ```
     /// use xtask::peers::WorkPrecisionOptions;
-    /// let o = WorkPrecisionOptions::from_flags(true, false, true, true).unwrap();
+    /// let o = WorkPrecisionOptions::from_flags(true, false, true, true, None).unwrap();
     /// assert!(!o.tension);
     /// let m = o.minimizer.unwrap();
     /// assert_eq!(m.points.len(), 1);
     /// assert!(!m.evolver);
-    /// assert!(WorkPrecisionOptions::from_flags(true, true, false, false).is_err());
+    /// assert!(WorkPrecisionOptions::from_flags(true, true, false, false, None).is_err());
+    /// let half = WorkPrecisionOptions::from_flags(true, false, false, false, Some(0.997)).unwrap();
+    /// assert_eq!(half.minimizer.unwrap().points.len(), 6);
+    /// assert!(WorkPrecisionOptions::from_flags(true, false, false, false, Some(0.99)).is_err());
     /// ```
     pub fn from_flags(
         minimizer_only: bool,
         tension_only: bool,
         quick: bool,
         no_evolver: bool,
+        reduced_volume: Option<f64>,
     ) -> Result<Self, XtaskError> {
         if minimizer_only && tension_only {
             return Err(XtaskError::Usage(
@@ -59,20 +63,43 @@ impl WorkPrecisionOptions {
                     .into(),
             ));
         }
-        if tension_only && (quick || no_evolver) {
+        if tension_only && (quick || no_evolver || reduced_volume.is_some()) {
             return Err(XtaskError::Usage(
-                "`--quick` and `--no-evolver` apply to the minimiser, which `--tension-only` leaves out".into(),
+                "`--quick`, `--no-evolver` and `--reduced-volume` apply to the minimiser, which `--tension-only` \
+                 leaves out"
+                    .into(),
             ));
         }
-        let minimizer = (!tension_only).then(|| {
+        let minimizer = if tension_only {
+            None
+        } else {
             let mut c = if quick {
                 MinimizerConfig::quick()
             } else {
                 MinimizerConfig::grid()
             };
             c.evolver = !no_evolver;
-            c
-        });
+            if let Some(v) = reduced_volume {
+                let grid: Vec<f64> = MinimizerConfig::grid()
+                    .points
+                    .iter()
+                    .map(|p| p.reduced_volume)
+                    .fold(Vec::new(), |mut a, v| {
+                        if !a.contains(&v) {
+                            a.push(v);
+                        }
+                        a
+                    });
+                c.points.retain(|p| p.reduced_volume == v);
+                if c.points.is_empty() {
+                    return Err(XtaskError::Usage(format!(
+                        "`--reduced-volume` = {v} has no grid point{}: expected one of {grid:?}",
+                        if quick { " with `--quick`" } else { "" }
+                    )));
+                }
+            }
+            Some(c)
+        };
         Ok(Self {
             tension: !minimizer_only,
             minimizer,

@@ -97,3 +97,33 @@ fn tiny_ladder_writes_parseable_files_with_falling_errors_and_cheaper_warm_start
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Contradicting or unknown selections are usage errors (exit code 2) naming the flag, before any computation
+/// and before any file is written.
+#[test]
+fn bad_selections_exit_2_and_name_the_flag() {
+    let dir = std::env::temp_dir().join(format!("xtask-wp-minimizer-bad-{}", std::process::id()));
+    for (args, flag) in [
+        (
+            vec!["--minimizer-only", "--tension-only"],
+            "--minimizer-only",
+        ),
+        (
+            vec!["--minimizer-only", "--reduced-volume", "0.99"],
+            "--reduced-volume",
+        ),
+        (vec!["--tension-only", "--quick"], "--quick"),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .arg("work-precision")
+            .args(&args)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(flag), "{args:?}: {stderr}");
+        assert!(!dir.exists(), "{args:?} created {}", dir.display());
+    }
+}
