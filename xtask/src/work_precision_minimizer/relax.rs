@@ -68,14 +68,20 @@ fn protocol(config: &Config, p: &GridPoint, spec: &CompositeSpec) -> minimize::P
     protocol
 }
 
+/// Facets of the mesh of `spec` (0 if it cannot be meshed: the relaxation's error says why).
+fn spec_facets(spec: &CompositeSpec) -> usize {
+    mesh::composite_vesicle(spec).map_or(0, |m| m.surface.n_facets())
+}
+
 fn cpu_now() -> Option<f64> {
     elastic::evolver::process_cpu_seconds(std::process::id())
 }
 
-/// Times `relax` in CPU seconds and turns its result into a [`Measured`]; `facets` for a failure.
+/// Times `relax` in CPU seconds and turns its result into a [`Measured`]; `facets` counts the mesh of a
+/// failure (outside the timing).
 fn measure(
     what: &str,
-    facets: usize,
+    facets: impl FnOnce() -> usize,
     relax: impl FnOnce() -> Result<minimize::Relaxation, minimize::MinimizeError>,
 ) -> (Measured, Option<minimize::Relaxation>) {
     let cpu0 = cpu_now();
@@ -104,7 +110,7 @@ fn measure(
         Err(e) => (
             Measured {
                 cpu_seconds,
-                ..Measured::failed(facets, e.to_string())
+                ..Measured::failed(facets(), e.to_string())
             },
             None,
         ),
@@ -134,9 +140,11 @@ pub fn run_cold(
     what: &str,
 ) -> (Measured, Option<minimize::Relaxation>) {
     let protocol = protocol(config, p, spec);
-    measure(&format!("{what} v̄ = {}", p.reduced_volume), 0, || {
-        minimize::relax_composite(&protocol, &mut |_| {})
-    })
+    measure(
+        &format!("{what} v̄ = {}", p.reduced_volume),
+        || spec_facets(spec),
+        || minimize::relax_composite(&protocol, &mut |_| {}),
+    )
 }
 
 /// [`minimize::relax_composite_from`] the neighbour's converged state `near` on the same mesh.
@@ -153,7 +161,7 @@ pub fn run_warm(
             "warm v̄ = {} from {:.3}",
             p.reduced_volume, near.report.reduced_volume
         ),
-        facets,
+        || facets,
         || minimize::relax_composite_from(&protocol, near, &mut |_| {}),
     )
     .0
@@ -167,9 +175,11 @@ pub fn run_continued(
     coarse: &minimize::Relaxation,
 ) -> (Measured, Option<minimize::Relaxation>) {
     let protocol = protocol(config, p, spec);
-    measure(&format!("reference s = {:.3}", spec.refinement), 0, || {
-        minimize::relax_composite_from(&protocol, coarse, &mut |_| {})
-    })
+    measure(
+        &format!("reference s = {:.3}", spec.refinement),
+        || spec_facets(spec),
+        || minimize::relax_composite_from(&protocol, coarse, &mut |_| {}),
+    )
 }
 
 /// Surface Evolver on the mesh of `spec` from the same two-cap start, with `config`'s protocol; its files

@@ -32,6 +32,14 @@ fn cell(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| format!("{v}"))
 }
 
+/// Refinements as `1.000, 1.414, 2.000`.
+fn list(v: &[f64]) -> String {
+    v.iter()
+        .map(|s| format!("{s:.3}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn short(v: Option<f64>) -> String {
     v.map_or_else(|| "–".into(), |v| format!("{v:.2e}"))
 }
@@ -114,19 +122,14 @@ pub fn to_markdown(config: &Config, rows: &[Row]) -> String {
     let _ = writeln!(
         md,
         "# Minimiser: energy error against CPU time\n\nt/R = {:e}; levels s = {} of `CompositeSpec::new(α, φs, {})` \
-         with h0 = {} (`uniformly_refined`, h = h0/s); E∞ the Richardson value of s = {:?}; warm start from \
+         with h0 = {} (`uniformly_refined`, h = h0/s); E∞ the Richardson value of s = {}; warm start from \
          v̄ − {} on the same mesh (its cost not counted); CPU time of each relaxation, one after the other, \
          sequential factorisation.\n",
         config.thickness_over_radius,
-        config
-            .levels
-            .iter()
-            .map(|s| format!("{s:.3}"))
-            .collect::<Vec<_>>()
-            .join(", "),
+        list(&config.levels),
         config.base_target_facets,
         config.base_outline_edge,
-        config.reference,
+        list(&config.reference),
         config.neighbour_step
     );
     md.push_str(
@@ -234,7 +237,8 @@ pub fn to_markdown(config: &Config, rows: &[Row]) -> String {
 }
 
 /// Error against CPU time on log axes, one panel per α, one line per point and start (cold solid, warm
-/// dashed, Surface Evolver markers); writes `stem.png` and `stem.svg`.
+/// dashed, Surface Evolver markers), converged runs only (a run that ran out of its budget can be orders of
+/// magnitude off and would flatten the rest); writes `stem.png` and `stem.svg`.
 pub fn plot(config: &Config, rows: &[Row], stem: &Path) -> Result<(), XtaskError> {
     let mut alphas: Vec<f64> = Vec::new();
     for r in rows {
@@ -264,7 +268,7 @@ pub fn plot(config: &Config, rows: &[Row], stem: &Path) -> Result<(), XtaskError
             ] {
                 let pts: Vec<(f64, f64)> = rows
                     .iter()
-                    .filter(|r| r.point == *p && r.start == start)
+                    .filter(|r| r.point == *p && r.start == start && r.run.failure.is_none())
                     .filter_map(|r| {
                         let (c, e) = (r.run.cpu_seconds?, r.error?);
                         Some((c.max(1e-3).log10(), e.max(1e-12).log10()))
@@ -286,13 +290,13 @@ pub fn plot(config: &Config, rows: &[Row], stem: &Path) -> Result<(), XtaskError
     Figure {
         panels,
         note: format!(
-            "t/R = {:e}; levels s = 1 ... {} of target {} (h0 = {}); E∞ Richardson of s = {:?}; measured on this \
-             machine (work_precision_minimizer.md).",
+            "t/R = {:e}; levels s = 1 ... {:.3} of target {} (h0 = {}); E∞ Richardson of s = {}; converged runs \
+             only; measured on this machine (work_precision_minimizer.md).",
             config.thickness_over_radius,
             config.levels.last().copied().unwrap_or(1.0),
             config.base_target_facets,
             config.base_outline_edge,
-            config.reference
+            list(&config.reference)
         ),
     }
     .save(stem)
