@@ -12,3 +12,4 @@ mod render;
 mod report;
 pub mod scene;
 pub mod shard;
+pub mod work_precision_minimizer;
