@@ -99,169 +99,18 @@ impl Topology {
     /// assert_eq!(topo.euler_characteristic(), 2);
     /// ```
     pub fn new(n_vertices: usize, triangles: Vec<[u32; 3]>, regions: Vec<Region>) -> Result<Self> {
-        let nf = triangles.len();
-        if regions.len() != nf {
-            return Err(MeshError::LengthMismatch {
-                field: "regions",
-                got: regions.len(),
-                expected: nf,
-            });
-        }
-        for (f, t) in triangles.iter().enumerate() {
-            for &v in t {
-                if v as usize >= n_vertices {
-                    return Err(MeshError::VertexOutOfRange {
-                        facet: f,
-                        vertex: v,
-                        n_vertices,
-                    });
-                }
-            }
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                return Err(MeshError::DegenerateFacet {
-                    facet: f,
-                    vertices: *t,
-                });
-            }
-        }
-        // Outgoing half-edges per vertex (CSR by source vertex): entry = 3 * facet + corner.
-        let mut out_offsets = vec![0u32; n_vertices + 1];
-        for t in &triangles {
-            for &v in t {
-                out_offsets[v as usize + 1] += 1;
-            }
-        }
-        for v in 0..n_vertices {
-            out_offsets[v + 1] += out_offsets[v];
-        }
-        for v in 0..n_vertices {
-            if out_offsets[v + 1] == out_offsets[v] {
-                return Err(MeshError::IsolatedVertex { vertex: v as u32 });
-            }
-        }
-        let mut fill = out_offsets[..n_vertices].to_vec();
-        let mut out_half = vec![0u32; 3 * nf];
-        for (f, t) in triangles.iter().enumerate() {
-            for (k, &v) in t.iter().enumerate() {
-                out_half[fill[v as usize] as usize] = (3 * f + k) as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        let head = |h: u32| -> u32 {
-            let f = (h / 3) as usize;
-            let k = (h % 3) as usize;
-            triangles[f][(k + 1) % 3]
-        };
-        let out_of = |v: u32| -> &[u32] {
-            &out_half[out_offsets[v as usize] as usize..out_offsets[v as usize + 1] as usize]
-        };
-        // Find the half-edge a -> b, if any.
-        let find =
-            |a: u32, b: u32| -> Option<u32> { out_of(a).iter().copied().find(|&h| head(h) == b) };
-
-        // Validate: directed edges unique, every half-edge has a twin.
-        for v in 0..n_vertices as u32 {
-            let outs = out_of(v);
-            for (i, &h) in outs.iter().enumerate() {
-                let b = head(h);
-                if let Some(&h2) = outs[i + 1..].iter().find(|&&h2| head(h2) == b) {
-                    return Err(MeshError::DuplicateDirectedEdge {
-                        from: v,
-                        to: b,
-                        first: (h / 3) as usize,
-                        second: (h2 / 3) as usize,
-                    });
-                }
-                if find(b, v).is_none() {
-                    return Err(MeshError::OpenEdge {
-                        from: v,
-                        to: b,
-                        facet: (h / 3) as usize,
-                    });
-                }
-            }
-        }
-
-        // One-rings in cyclic (counter-clockwise) order. For the half-edge v -> x in facet
-        // (v, x, y), the next facet counter-clockwise around v holds the half-edge v -> y.
-        let ring_offsets = out_offsets.clone();
-        let mut ring = vec![0u32; 3 * nf];
-        let mut star = vec![0u32; 3 * nf];
-        for v in 0..n_vertices as u32 {
-            let outs = out_of(v);
-            let base = ring_offsets[v as usize] as usize;
-            let d = outs.len();
-            let mut h = outs[0];
-            for k in 0..d {
-                let f = (h / 3) as usize;
-                let c = (h % 3) as usize;
-                ring[base + k] = triangles[f][(c + 1) % 3];
-                star[base + k] = f as u32;
-                let y = triangles[f][(c + 2) % 3];
-                h = find(v, y).expect("twin existence checked above");
-                if k + 1 < d && h == outs[0] {
-                    return Err(MeshError::NonManifoldVertex {
-                        vertex: v,
-                        n_facets: d,
-                    });
-                }
-            }
-            if h != outs[0] {
-                return Err(MeshError::NonManifoldVertex {
-                    vertex: v,
-                    n_facets: d,
-                });
-            }
-        }
-
-        // Undirected edges: one per half-edge a -> b with a < b.
-        let mut edges = Vec::with_capacity(3 * nf / 2);
-        let mut edge_facets = Vec::with_capacity(3 * nf / 2);
-        let mut facet_edges = vec![[u32::MAX; 3]; nf];
-        for (f, t) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                if a < b {
-                    let twin = find(b, a).expect("twin existence checked above");
-                    let e = edges.len() as u32;
-                    edges.push([a, b]);
-                    edge_facets.push([f as u32, twin / 3]);
-                    facet_edges[f][k] = e;
-                    facet_edges[(twin / 3) as usize][(twin % 3) as usize] = e;
-                }
-            }
-        }
-
-        let vertex_classes = (0..n_vertices)
-            .map(|v| {
-                let s = &star[ring_offsets[v] as usize..ring_offsets[v + 1] as usize];
-                let solid = s
-                    .iter()
-                    .filter(|&&f| regions[f as usize] == Region::Solid)
-                    .count();
-                if solid == 0 {
-                    VertexClass::Fluid
-                } else if solid == s.len() {
-                    VertexClass::SolidInterior
-                } else {
-                    VertexClass::Boundary
-                }
-            })
-            .collect();
-
-        let boundary_edges = edges
-            .iter()
-            .zip(&edge_facets)
-            .filter_map(|(&[a, b], &[l, r])| {
-                let (rl, rr) = (regions[l as usize], regions[r as usize]);
-                match (rl, rr) {
-                    (Region::Solid, Region::Fluid) => Some([a, b]),
-                    (Region::Fluid, Region::Solid) => Some([b, a]),
-                    _ => None,
-                }
-            })
-            .collect();
-
+        check_facets(n_vertices, &triangles, &regions)?;
+        let half = HalfEdges::new(n_vertices, &triangles)?;
+        half.check_twins()?;
+        let (ring, star) = half.one_rings()?;
+        let ring_offsets = half.offsets.clone();
+        let EdgeTables {
+            edges,
+            edge_facets,
+            facet_edges,
+        } = half.undirected_edges();
+        let vertex_classes = vertex_classes(&ring_offsets, &star, &regions);
+        let boundary_edges = boundary_edges(&edges, &edge_facets, &regions);
         Ok(Topology {
             n_vertices,
             triangles,
@@ -418,4 +267,231 @@ impl Topology {
         }
         Ok(loops)
     }
+}
+
+/// Checks the facet list against `n_vertices` and the region list: one region per facet, every
+/// index in range, no facet with a repeated vertex.
+fn check_facets(n_vertices: usize, triangles: &[[u32; 3]], regions: &[Region]) -> Result<()> {
+    let nf = triangles.len();
+    if regions.len() != nf {
+        return Err(MeshError::LengthMismatch {
+            field: "regions",
+            got: regions.len(),
+            expected: nf,
+        });
+    }
+    for (f, t) in triangles.iter().enumerate() {
+        for &v in t {
+            if v as usize >= n_vertices {
+                return Err(MeshError::VertexOutOfRange {
+                    facet: f,
+                    vertex: v,
+                    n_vertices,
+                });
+            }
+        }
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            return Err(MeshError::DegenerateFacet {
+                facet: f,
+                vertices: *t,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Outgoing half-edges per vertex (CSR by source vertex); a half-edge is `3 * facet + corner`,
+/// running from that corner to the next one.
+struct HalfEdges<'a> {
+    triangles: &'a [[u32; 3]],
+    offsets: Vec<u32>,
+    out_half: Vec<u32>,
+}
+
+impl<'a> HalfEdges<'a> {
+    /// Sorts the half-edges by source vertex; fails on a vertex with no facet.
+    fn new(n_vertices: usize, triangles: &'a [[u32; 3]]) -> Result<Self> {
+        let mut offsets = vec![0u32; n_vertices + 1];
+        for t in triangles {
+            for &v in t {
+                offsets[v as usize + 1] += 1;
+            }
+        }
+        for v in 0..n_vertices {
+            offsets[v + 1] += offsets[v];
+        }
+        for v in 0..n_vertices {
+            if offsets[v + 1] == offsets[v] {
+                return Err(MeshError::IsolatedVertex { vertex: v as u32 });
+            }
+        }
+        let mut fill = offsets[..n_vertices].to_vec();
+        let mut out_half = vec![0u32; 3 * triangles.len()];
+        for (f, t) in triangles.iter().enumerate() {
+            for (k, &v) in t.iter().enumerate() {
+                out_half[fill[v as usize] as usize] = (3 * f + k) as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Ok(HalfEdges {
+            triangles,
+            offsets,
+            out_half,
+        })
+    }
+
+    fn n_vertices(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Head (target vertex) of half-edge `h`.
+    fn head(&self, h: u32) -> u32 {
+        let f = (h / 3) as usize;
+        let k = (h % 3) as usize;
+        self.triangles[f][(k + 1) % 3]
+    }
+
+    /// The half-edges leaving `v`.
+    fn out_of(&self, v: u32) -> &[u32] {
+        &self.out_half[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
+    }
+
+    /// The half-edge a -> b, if any.
+    fn find(&self, a: u32, b: u32) -> Option<u32> {
+        self.out_of(a).iter().copied().find(|&h| self.head(h) == b)
+    }
+
+    /// Validates that directed edges are unique and that every half-edge has a twin.
+    fn check_twins(&self) -> Result<()> {
+        for v in 0..self.n_vertices() as u32 {
+            let outs = self.out_of(v);
+            for (i, &h) in outs.iter().enumerate() {
+                let b = self.head(h);
+                if let Some(&h2) = outs[i + 1..].iter().find(|&&h2| self.head(h2) == b) {
+                    return Err(MeshError::DuplicateDirectedEdge {
+                        from: v,
+                        to: b,
+                        first: (h / 3) as usize,
+                        second: (h2 / 3) as usize,
+                    });
+                }
+                if self.find(b, v).is_none() {
+                    return Err(MeshError::OpenEdge {
+                        from: v,
+                        to: b,
+                        facet: (h / 3) as usize,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One-rings and stars in cyclic (counter-clockwise) order, on the offsets of the half-edges.
+    /// For the half-edge v -> x in facet (v, x, y), the next facet counter-clockwise around v
+    /// holds the half-edge v -> y. Fails where the facets around a vertex form several fans.
+    fn one_rings(&self) -> Result<(Vec<u32>, Vec<u32>)> {
+        let mut ring = vec![0u32; self.out_half.len()];
+        let mut star = vec![0u32; self.out_half.len()];
+        for v in 0..self.n_vertices() as u32 {
+            let outs = self.out_of(v);
+            let base = self.offsets[v as usize] as usize;
+            let d = outs.len();
+            let mut h = outs[0];
+            for k in 0..d {
+                let f = (h / 3) as usize;
+                let c = (h % 3) as usize;
+                ring[base + k] = self.triangles[f][(c + 1) % 3];
+                star[base + k] = f as u32;
+                let y = self.triangles[f][(c + 2) % 3];
+                h = self.find(v, y).expect("twin existence checked above");
+                if k + 1 < d && h == outs[0] {
+                    return Err(MeshError::NonManifoldVertex {
+                        vertex: v,
+                        n_facets: d,
+                    });
+                }
+            }
+            if h != outs[0] {
+                return Err(MeshError::NonManifoldVertex {
+                    vertex: v,
+                    n_facets: d,
+                });
+            }
+        }
+        Ok((ring, star))
+    }
+
+    /// Undirected edges, one per half-edge a -> b with a < b.
+    fn undirected_edges(&self) -> EdgeTables {
+        let nf = self.triangles.len();
+        let mut edges = Vec::with_capacity(3 * nf / 2);
+        let mut edge_facets = Vec::with_capacity(3 * nf / 2);
+        let mut facet_edges = vec![[u32::MAX; 3]; nf];
+        for (f, t) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                if a < b {
+                    let twin = self.find(b, a).expect("twin existence checked above");
+                    let e = edges.len() as u32;
+                    edges.push([a, b]);
+                    edge_facets.push([f as u32, twin / 3]);
+                    facet_edges[f][k] = e;
+                    facet_edges[(twin / 3) as usize][(twin % 3) as usize] = e;
+                }
+            }
+        }
+        EdgeTables {
+            edges,
+            edge_facets,
+            facet_edges,
+        }
+    }
+}
+
+/// The undirected edges `[a, b]` (a < b), their `[left, right]` facets and the edge of every
+/// facet side (the fields of [`Topology`] of the same names).
+struct EdgeTables {
+    edges: Vec<[u32; 2]>,
+    edge_facets: Vec<[u32; 2]>,
+    facet_edges: Vec<[u32; 3]>,
+}
+
+/// Class of every vertex from the regions of the facets of its star.
+fn vertex_classes(ring_offsets: &[u32], star: &[u32], regions: &[Region]) -> Vec<VertexClass> {
+    (0..ring_offsets.len() - 1)
+        .map(|v| {
+            let s = &star[ring_offsets[v] as usize..ring_offsets[v + 1] as usize];
+            let solid = s
+                .iter()
+                .filter(|&&f| regions[f as usize] == Region::Solid)
+                .count();
+            if solid == 0 {
+                VertexClass::Fluid
+            } else if solid == s.len() {
+                VertexClass::SolidInterior
+            } else {
+                VertexClass::Boundary
+            }
+        })
+        .collect()
+}
+
+/// Edges between facets of different regions, oriented with the solid facet on the left.
+fn boundary_edges(
+    edges: &[[u32; 2]],
+    edge_facets: &[[u32; 2]],
+    regions: &[Region],
+) -> Vec<[u32; 2]> {
+    edges
+        .iter()
+        .zip(edge_facets)
+        .filter_map(
+            |(&[a, b], &[l, r])| match (regions[l as usize], regions[r as usize]) {
+                (Region::Solid, Region::Fluid) => Some([a, b]),
+                (Region::Fluid, Region::Solid) => Some([b, a]),
+                _ => None,
+            },
+        )
+        .collect()
 }
