@@ -33,10 +33,14 @@
 //! reflected/rotated, sharing the vertices on the mirror lines ([`WedgeSymmetry`]).
 
 mod assemble;
+mod banded;
 mod cap;
+mod rim;
 mod spacing;
 mod top;
 mod wedge;
+
+pub use rim::MAX_BAND_ANGLE_DEG;
 
 use crate::error::{MeshError, Result};
 use crate::geometry;
@@ -69,6 +73,13 @@ pub struct CompositeSpec {
     /// limits and the growth rate of the outline spacing, which do not depend on h0), in
     /// `[1, 8]` (default 1); [`CompositeSpec::uniformly_refined`] sets it.
     pub refinement: f64,
+    /// Width ℓ of the rim's boundary layer in units of R, in `[1e-4, 0.2]`; `Some` lays out
+    /// the rim-resolved band of rows finer across the rim than along it (module `rim`,
+    /// [`CompositeSpec::with_rim_layer`]); `None` (default) the isotropic graded band.
+    pub rim_layer_width: Option<f64>,
+    /// Largest ratio of the outline edge to the first row's spacing in the rim-resolved band,
+    /// in `[1, 1000]` (default 12): the outline edge is capped at this many times ℓ/(5 s).
+    pub rim_max_aspect: f64,
 }
 
 impl CompositeSpec {
@@ -82,6 +93,8 @@ impl CompositeSpec {
             grading: 0.25,
             smoothing_passes: 3,
             refinement: 1.0,
+            rim_layer_width: None,
+            rim_max_aspect: 12.0,
         }
     }
 
@@ -111,6 +124,7 @@ impl CompositeSpec {
         self.outline_edge
             .unwrap_or_else(|| (0.5 * h_bg).min(outline.perimeter() / 96.0))
             .min(h_bg)
+            .min(rim::outline_edge_cap(self))
     }
 
     /// The edge length at the outline, h0, that [`composite_vesicle`] builds this spec with
@@ -211,6 +225,13 @@ impl CompositeSpec {
             "refinement",
             self.refinement,
             "[1, 8]",
+        )?;
+        rim::validate_layer(self.rim_layer_width)?;
+        check(
+            (1.0..=1000.0).contains(&self.rim_max_aspect),
+            "rim_max_aspect",
+            self.rim_max_aspect,
+            "[1, 1000]",
         )?;
         check(
             self.smoothing_passes <= 20,
@@ -322,7 +343,12 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     let (outline, line) = top::fitted_outline(spec, &guess, &sizing.thetas, area_total, rho)?;
     let sized_line = sizing.sized(line.iter().copied());
     let size_top = |p: [f64; 2]| sizing.top(p, &sized_line);
-    let (top, top_rim) = top::mesh_top(spec, &outline, &line, &rim_theta, rho, &size_top)?;
+    let (top, top_rim) = match spec.rim_layer_width {
+        None => top::mesh_top(spec, &outline, &line, &rim_theta, rho, &size_top)?,
+        Some(l) => {
+            banded::mesh_top_banded(spec, &line, l, sizing.h0, h_rim, &rim_theta, rho, &size_top)?
+        }
+    };
     // Step 4: the facets inside the outline are solid; the 12 sectors; the area 4πR².
     let w = assemble::wedge(
         &top,

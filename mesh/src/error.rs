@@ -108,6 +108,19 @@ pub enum MeshError {
         /// Requested shape ratio.
         alpha: f64,
     },
+    /// The rows of the rim-resolved band cannot cover the requested layer on one side of the
+    /// outline (they would fold at a tip or notch, or leave the flat top).
+    #[error("rim_layer_width = {rim_layer_width} does not fit: the band's rows fold or leave the flat top beyond {max_width} on one side of the outline (alpha {alpha}, phi_s {phi_s}); valid range (0, {max_width}]")]
+    RimLayerDoesNotFit {
+        /// The requested layer width ℓ (units of R).
+        rim_layer_width: f64,
+        /// The largest row distance that fits.
+        max_width: f64,
+        /// The shape ratio.
+        alpha: f64,
+        /// The solid fraction.
+        phi_s: f64,
+    },
     /// Mesh generation failed to meet a quality requirement.
     #[error("mesh generation failed: {0}")]
     Generation(String),

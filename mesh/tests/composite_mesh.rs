@@ -3,60 +3,12 @@
 
 mod common;
 
-use common::convergence_order;
+use common::{check_composite, convergence_order};
 use mesh::composite::sector_map;
 use mesh::{composite_vesicle, geometry, CompositeSpec, Region, VertexClass};
 use proptest::prelude::*;
 use std::collections::HashSet;
 use std::f64::consts::PI;
-
-fn shoelace(m: &mesh::CompositeMesh) -> f64 {
-    let p = m.surface.positions();
-    let l = &m.boundary_loop;
-    (0..l.len())
-        .map(|k| {
-            let (a, b) = (p[l[k] as usize], p[l[(k + 1) % l.len()] as usize]);
-            0.5 * (a.x * b.y - a.y * b.x)
-        })
-        .sum()
-}
-
-fn check_composite(m: &mesh::CompositeMesh, phi_s: f64) {
-    let s = &m.surface;
-    let topo = s.topology();
-    // Closed genus-0 manifold (validated at construction) with Euler characteristic 2.
-    topo.check_sphere().unwrap();
-    // Gauss-Bonnet: Σ K_v = 4π to 1e-12.
-    let gb = geometry::total_angle_deficit(s.positions(), topo);
-    assert!((gb - 4.0 * PI).abs() < 1e-12, "Gauss-Bonnet {gb}");
-    // Flat solid: zero angle deficit at every interior solid vertex, every solid vertex at z = 0.
-    let k = s.angle_deficits();
-    for v in 0..s.n_vertices() {
-        if s.vertex_classes()[v] == VertexClass::SolidInterior {
-            assert!(k[v].abs() < 1e-12, "K at solid vertex {v}: {}", k[v]);
-        }
-        if s.vertex_classes()[v] != VertexClass::Fluid {
-            assert_eq!(s.positions()[v].z, 0.0);
-        }
-    }
-    // Area fraction φs (requested to 1e-3; built exactly).
-    assert!((m.solid_fraction() - phi_s).abs() < 1e-3 * phi_s);
-    assert!((s.area() - 4.0 * PI).abs() < 1e-11);
-    // The boundary lies on eq M1 to 1e-9.
-    for &v in &m.boundary_loop {
-        let p = s.positions()[v as usize];
-        let r = m.outline.radius(p.y.atan2(p.x));
-        assert!((p.x.hypot(p.y) - r).abs() < 1e-9);
-    }
-    // Labels: the solid facets tile exactly the polygon of the boundary loop.
-    let solid = s.region_area(Region::Solid);
-    assert!(
-        (solid - shoelace(m)).abs() < 1e-12,
-        "{solid} vs {}",
-        shoelace(m)
-    );
-    assert!(s.volume() > 0.0);
-}
 
 #[test]
 fn composite_solid_is_flat_on_m1_with_requested_fraction() {
