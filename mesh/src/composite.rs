@@ -21,6 +21,9 @@
 //!    samples finer than `h0` the size first grows back to `h0` at rate max(γ, 0.5)). With
 //!    [`CompositeSpec::with_boundary_layer`], `h0 = 0.6 √(t R)/3` resolves the fluid boundary
 //!    layer of width √(t R) into which the solid expels its Gaussian curvature.
+//!    [`CompositeSpec::with_rim_layer`] (opt-in) lays out instead, on the fluid side, rows
+//!    parallel to the outline at ℓ/5 through the layer ℓ = min(√(tR), √(B/τ)), finer across
+//!    the rim than along it (the `rim` module; no band angle above [`MAX_BAND_ANGLE_DEG`]).
 //! 3. *Solid perimeter*: the outline vertices lie exactly on eq M1 (`r0` fixed so the discrete
 //!    solid area is exactly `φs` of the discrete total area) and the outline edges are
 //!    constraint edges of the triangulation, so they become the fluid-solid boundary edges.
