@@ -81,7 +81,7 @@ pub struct CompositeSpec {
     /// [`CompositeSpec::with_rim_layer`]); `None` (default) the isotropic graded band.
     pub rim_layer_width: Option<f64>,
     /// Largest ratio of the outline edge to the first row's spacing in the rim-resolved band,
-    /// in `[1, 1000]` (default 12): the outline edge is capped at this many times ℓ/(5 s).
+    /// in `[1, 1000]` (default 6): the outline edge is capped at this many times ℓ/(5 s).
     pub rim_max_aspect: f64,
 }
 
@@ -97,7 +97,7 @@ impl CompositeSpec {
             smoothing_passes: 3,
             refinement: 1.0,
             rim_layer_width: None,
-            rim_max_aspect: 12.0,
+            rim_max_aspect: 6.0,
         }
     }
 

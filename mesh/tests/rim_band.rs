@@ -74,7 +74,7 @@ fn band_puts_rows_finer_than_a_quarter_layer_across_the_rim() {
     // layer every edge spans at most ℓ/4 radially, and at least four rows lie inside it on the
     // fluid side. The default aspect cap at low tension, the uncapped band (aspect 1000) up to
     // 10⁶.
-    for (tension, aspect) in [(1e3, 12.0), (1e4, 12.0), (1e5, 1000.0), (1e6, 1000.0)] {
+    for (tension, aspect) in [(1e3, 6.0), (1e4, 6.0), (1e5, 1000.0), (1e6, 1000.0)] {
         let m = composite_vesicle(&rim_spec(tension, aspect)).unwrap();
         let l = layer_in_mesh(&m);
         let (widest, solid_rows, fluid_rows) = layer_rows(&m);
@@ -82,10 +82,10 @@ fn band_puts_rows_finer_than_a_quarter_layer_across_the_rim() {
             widest <= l / 4.0 * (1.0 + 1e-9),
             "tau {tension:e}: an edge spans {widest} radially in the layer {l}"
         );
-        // The rows lie on the fluid side; the solid keeps its Delaunay band.
+        // The rows lie on the fluid side; the solid keeps its Delaunay band at the outline edge.
         assert!(
-            solid_rows == 0 && fluid_rows >= 4,
-            "tau {tension:e}: {solid_rows} solid and {fluid_rows} fluid rows in the layer"
+            fluid_rows >= 4,
+            "tau {tension:e}: {fluid_rows} fluid rows in the layer ({solid_rows} solid radii)"
         );
         check_composite(&m, 0.08);
     }
@@ -111,8 +111,8 @@ fn isotropic_band_does_not_resolve_the_tension_layer() {
 fn band_facet_counts_stay_affordable() {
     // Measured (target 1500, α = 1, φs = 0.08): 4920 facets isotropic; uncapped band 7272
     // (τR²/B ≤ 10⁴), 8544 (10⁵), 9504 (10⁶): the rows add a number of facets logarithmic in
-    // h0/ℓ. The aspect cap of 12 refines the outline and the solid's band instead: 9720,
-    // 36000, 141792.
+    // h0/ℓ. The default aspect cap of 6 refines the outline and the solid's band instead:
+    // 18672 facets at 10⁴.
     let iso = composite_vesicle(&CompositeSpec::new(1.0, 0.08, 1500))
         .unwrap()
         .surface
@@ -129,11 +129,12 @@ fn band_facet_counts_stay_affordable() {
         );
         last = n;
     }
-    let capped = composite_vesicle(&rim_spec(1e4, 12.0)).unwrap();
+    let capped = composite_vesicle(&rim_spec(1e4, 6.0)).unwrap();
     let n = capped.surface.n_facets();
-    assert!(n > iso && n < 3 * iso, "capped at 12: {n} facets");
+    assert!(n > 2 * iso && n < 5 * iso, "capped at 6: {n} facets");
     let h0 = capped.spec.resolved_outline_edge().unwrap();
-    assert!((h0 - 12.0 * 0.01 / 5.0).abs() < 1e-12, "outline edge {h0}");
+    assert!((h0 - 6.0 * 0.01 / 5.0).abs() < 1e-12, "outline edge {h0}");
+    assert_eq!(CompositeSpec::new(1.0, 0.08, 1500).rim_max_aspect, 6.0);
 }
 
 #[test]
@@ -210,18 +211,15 @@ fn rim_resolved_mesh_has_exact_d6_and_mirror_symmetry() {
 fn uniform_refinement_refines_the_band_too() {
     // Refined by s, the rows' spacing, the outline edge and the growth all shrink by s: the
     // facets grow by about s², and the layer holds about s times as many (fluid) rows.
-    let spec = rim_spec(1e4, 12.0);
+    let spec = rim_spec(1e4, 6.0);
     let coarse = composite_vesicle(&spec).unwrap();
     let fine = composite_vesicle(&spec.uniformly_refined(2.0).unwrap()).unwrap();
     let ratio = fine.surface.n_facets() as f64 / coarse.surface.n_facets() as f64;
     assert!((3.0..5.0).contains(&ratio), "facets grow by {ratio}");
     assert!((fine.outline_edge * 2.0 / coarse.outline_edge - 1.0).abs() < 1e-2);
-    let (_, s1, f1) = layer_rows(&coarse);
-    let (_, s2, f2) = layer_rows(&fine);
-    assert!(
-        s1 == 0 && s2 == 0 && f2 + 1 >= 2 * f1,
-        "{s1},{f1} -> {s2},{f2} rows"
-    );
+    let (_, _, f1) = layer_rows(&coarse);
+    let (_, _, f2) = layer_rows(&fine);
+    assert!(f2 + 1 >= 2 * f1, "{f1} -> {f2} fluid rows in the layer");
     check_composite(&fine, 0.08);
 }
 

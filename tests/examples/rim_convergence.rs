@@ -7,7 +7,7 @@
 //! refined uniformly by `S` ([`mesh::CompositeSpec::uniformly_refined`]); `GRADING` is `isotropic`
 //! (the default graded band) or `rim` (the rim-resolved band of
 //! [`mesh::CompositeSpec::with_rim_layer`], layer min(√(tR), √(B/τ)), outline edge at most
-//! `ASPECT` (default 12) times the first row's spacing). Prints one line:
+//! `ASPECT` (default 6) times the first row's spacing). Prints one line:
 //! grading, τR²/B, s, h0, facets, iterations, CPU seconds, final step, lowest eigenvalue,
 //! reached v̄, E/8πB, G/8πB. Each stage and tension step goes to stderr (`VERBOSE=1`: every
 //! iteration of the v̄ ensemble too).
@@ -58,7 +58,7 @@ fn run(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
     let tension: f64 = args.get(1).ok_or(usage)?.parse()?;
     let s: f64 = args.get(2).ok_or(usage)?.parse()?;
     let target: usize = args.get(3).map_or(Ok(1500), |t| t.parse())?;
-    let aspect: f64 = args.get(4).map_or(Ok(12.0), |t| t.parse())?;
+    let aspect: f64 = args.get(4).map_or(Ok(6.0), |t| t.parse())?;
     let spec = spec(grading, tension, s, target, aspect)?;
     let h0 = spec.resolved_outline_edge()?;
     let protocol = TensionProtocol::new(Protocol::new(spec, T_OVER_R, POISSON, V0), tension);

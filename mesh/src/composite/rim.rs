@@ -31,9 +31,10 @@ use crate::planar::{b_point, DIR_B, LAYER, ON_A, ON_B, OUTLINE};
 pub(super) const ROWS_IN_LAYER: f64 = 5.0;
 
 /// The cap on the outline edge of a rim-resolved spec: [`CompositeSpec::rim_max_aspect`]
-/// times the first row's spacing ℓ/(5 s); infinite without a rim layer. The v̄-ensemble
-/// minimisation stalls on bands of aspect ratio 18 and converges at 12 and below
-/// (docs/measurements/rim-resolved-meshes.md), which sets the default 12.
+/// times the first row's spacing ℓ/(5 s); infinite without a rim layer. At ℓ = 0.01 R
+/// (t/R = 1e-4) the composite protocol relaxes the band of aspect ratio 6, stalls in its
+/// Young-modulus ramp at 12 and folds facets in its v̄ ramp at 18
+/// (docs/measurements/rim-resolved-meshes.md), which sets the default 6.
 pub(super) fn outline_edge_cap(spec: &CompositeSpec) -> f64 {
     spec.rim_layer_width.map_or(f64::INFINITY, |l| {
         spec.rim_max_aspect * l / (ROWS_IN_LAYER * spec.refinement)
