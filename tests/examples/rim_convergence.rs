@@ -7,7 +7,10 @@
 //! refined uniformly by `S` ([`mesh::CompositeSpec::uniformly_refined`]); `GRADING` is `isotropic`
 //! (the default graded band) or `rim` (the rim-resolved band of
 //! [`mesh::CompositeSpec::with_rim_layer`], layer min(√(tR), √(B/τ)), outline edge at most
-//! `ASPECT` (default 6) times the first row's spacing). Prints one line:
+//! `ASPECT` (default 6) times the first row's spacing), or `rim-continued` (the same mesh, its v̄
+//! ensemble started from the relaxed isotropic mesh of the same target by
+//! [`minimize::relax_composite_from`], without its own stiffness ramp; the iterations and CPU
+//! seconds include the isotropic run). Prints one line:
 //! grading, τR²/B, s, h0, facets, iterations, CPU seconds, final step, lowest eigenvalue,
 //! reached v̄, E/8πB, G/8πB. Each stage and tension step goes to stderr (`VERBOSE=1`: every
 //! iteration of the v̄ ensemble too).
@@ -16,7 +19,10 @@
 //! (several per grading and tension, any order) and prints per grading and tension the levels
 //! and the Richardson extrapolation ([`minimize::richardson`]) of E and G with their errors.
 
-use minimize::{relax_tension, Progress, Protocol, TensionProgress, TensionProtocol};
+use minimize::{
+    relax_composite, relax_composite_from, relax_tension, relax_tension_from, Progress, Protocol,
+    TensionProgress, TensionProtocol, TensionStart,
+};
 use std::collections::BTreeMap;
 
 const ALPHA: f64 = 1.0;
@@ -44,17 +50,22 @@ fn spec(
     let base = match grading {
         "isotropic" => base,
         "layer" => base.with_boundary_layer(T_OVER_R),
-        "rim" => base
+        "rim" | "rim-continued" => base
             .with_rim_layer(T_OVER_R, tension)
             .map_err(|e| e.to_string())?,
-        other => return Err(format!("grading = {other:?}: expected isotropic or rim")),
+        other => {
+            return Err(format!(
+                "grading = {other:?}: expected isotropic, layer, rim or rim-continued"
+            ))
+        }
     };
     base.uniformly_refined(s).map_err(|e| e.to_string())
 }
 
 fn run(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
-    let usage = "usage: run isotropic|rim TENSION S [TARGET] [ASPECT]";
+    let usage = "usage: run isotropic|rim|rim-continued TENSION S [TARGET] [ASPECT]";
     let grading = args.first().ok_or(usage)?.as_str();
+    let continued = grading == "rim-continued";
     let tension: f64 = args.get(1).ok_or(usage)?.parse()?;
     let s: f64 = args.get(2).ok_or(usage)?.parse()?;
     let target: usize = args.get(3).map_or(Ok(1500), |t| t.parse())?;
@@ -64,7 +75,7 @@ fn run(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
     let protocol = TensionProtocol::new(Protocol::new(spec, T_OVER_R, POISSON, V0), tension);
     let cpu = cpu_seconds();
     let verbose = std::env::var("VERBOSE").is_ok();
-    let r = relax_tension(&protocol, &mut |p| match p {
+    let mut observer = |p: TensionProgress| match p {
         TensionProgress::Volume(Progress::Stage(s)) => eprintln!(
             "  stage {:?}: converged {}, {} iterations, {:.1} s, E/8piB {:.6}",
             s.stage, s.converged, s.iterations, s.seconds, s.energy_over_8pi_b
@@ -77,7 +88,27 @@ fn run(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
             eprintln!("    {stage:?} {rec:?}")
         }
         _ => {}
-    })?;
+    };
+    let r = if continued {
+        // The v̄ ensemble on the isotropic mesh of the same target (its stiffness ramp), carried
+        // over to this mesh at full stiffness, then the continuation in tension.
+        let coarse_spec = mesh::CompositeSpec::new(ALPHA, PHI_S, target);
+        let coarse = relax_composite(
+            &Protocol::new(coarse_spec, T_OVER_R, POISSON, V0),
+            &mut |p| observer(TensionProgress::Volume(p)),
+        )?;
+        let fine = relax_composite_from(&protocol.volume, &coarse, &mut |p| {
+            observer(TensionProgress::Volume(p))
+        })?;
+        if let Some(why) = &fine.continuation_fallback {
+            eprintln!("  continuation fell back to the cold protocol: {why}");
+        }
+        let mut r = relax_tension_from(&protocol, TensionStart::Volume(&fine), &mut observer)?;
+        r.iterations += coarse.iterations + fine.iterations;
+        r
+    } else {
+        relax_tension(&protocol, &mut observer)?
+    };
     let rep = &r.report;
     println!(
         "{grading} {tension:e} {s} {h0:.6e} {} {} {:.1} {:.3e} {} {:.9} {:.9} {:.9}",
