@@ -55,7 +55,10 @@ use spacing::Sizing;
 use std::f64::consts::PI;
 
 /// Parameters of the composite-vesicle mesh (all lengths in units of R, 4πR² = total area).
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Its `Debug` form names the rim fields only for a rim-resolved spec, so that the form of every
+/// other spec (which fingerprints of stored results hash) is the one it had before they existed.
+#[derive(Clone, PartialEq)]
 pub struct CompositeSpec {
     /// Diameter-to-core ratio α of eq M1, in `[1, 5]` (paper: 1.0 to 3.5).
     pub alpha: f64,
@@ -83,6 +86,24 @@ pub struct CompositeSpec {
     /// Largest ratio of the outline edge to the first row's spacing in the rim-resolved band,
     /// in `[1, 1000]` (default 6): the outline edge is capped at this many times ℓ/(5 s).
     pub rim_max_aspect: f64,
+}
+
+impl std::fmt::Debug for CompositeSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut d = f.debug_struct("CompositeSpec");
+        d.field("alpha", &self.alpha)
+            .field("phi_s", &self.phi_s)
+            .field("target_facets", &self.target_facets)
+            .field("outline_edge", &self.outline_edge)
+            .field("grading", &self.grading)
+            .field("smoothing_passes", &self.smoothing_passes)
+            .field("refinement", &self.refinement);
+        if self.rim_layer_width.is_some() {
+            d.field("rim_layer_width", &self.rim_layer_width)
+                .field("rim_max_aspect", &self.rim_max_aspect);
+        }
+        d.finish()
+    }
 }
 
 impl CompositeSpec {

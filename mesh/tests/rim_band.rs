@@ -279,3 +279,17 @@ fn impossible_rim_requests_are_errors_naming_the_field() {
     assert!(matches!(err, MeshError::RimLayerDoesNotFit { .. }), "{err}");
     assert!(err.to_string().contains("rim_layer_width"), "{err}");
 }
+
+#[test]
+fn debug_form_of_a_spec_without_rim_layer_is_unchanged() {
+    // Fingerprints of stored results hash the Debug form of the protocol and its spec: the rim
+    // fields appear only in a rim-resolved spec.
+    let spec = CompositeSpec::new(1.0, 0.08, 800);
+    assert_eq!(
+        format!("{spec:?}"),
+        "CompositeSpec { alpha: 1.0, phi_s: 0.08, target_facets: 800, outline_edge: None, \
+         grading: 0.25, smoothing_passes: 3, refinement: 1.0 }"
+    );
+    let rim = format!("{:?}", rim_spec(1e4, 6.0));
+    assert!(rim.contains("rim_layer_width: Some(0.01)") && rim.contains("rim_max_aspect: 6.0"));
+}
