@@ -21,6 +21,9 @@
 //!    samples finer than `h0` the size first grows back to `h0` at rate max(γ, 0.5)). With
 //!    [`CompositeSpec::with_boundary_layer`], `h0 = 0.6 √(t R)/3` resolves the fluid boundary
 //!    layer of width √(t R) into which the solid expels its Gaussian curvature.
+//!    [`CompositeSpec::with_rim_layer`] (opt-in) lays out instead, on the fluid side, rows
+//!    parallel to the outline at ℓ/5 through the layer ℓ = min(√(tR), √(B/τ)), finer across
+//!    the rim than along it (the `rim` module; no band angle above [`MAX_BAND_ANGLE_DEG`]).
 //! 3. *Solid perimeter*: the outline vertices lie exactly on eq M1 (`r0` fixed so the discrete
 //!    solid area is exactly `φs` of the discrete total area) and the outline edges are
 //!    constraint edges of the triangulation, so they become the fluid-solid boundary edges.
@@ -33,10 +36,14 @@
 //! reflected/rotated, sharing the vertices on the mirror lines ([`WedgeSymmetry`]).
 
 mod assemble;
+mod banded;
 mod cap;
+mod rim;
 mod spacing;
 mod top;
 mod wedge;
+
+pub use rim::MAX_BAND_ANGLE_DEG;
 
 use crate::error::{MeshError, Result};
 use crate::geometry;
@@ -48,7 +55,10 @@ use spacing::Sizing;
 use std::f64::consts::PI;
 
 /// Parameters of the composite-vesicle mesh (all lengths in units of R, 4πR² = total area).
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Its `Debug` form names the rim fields only for a rim-resolved spec, so that the form of every
+/// other spec (which fingerprints of stored results hash) is the one it had before they existed.
+#[derive(Clone, PartialEq)]
 pub struct CompositeSpec {
     /// Diameter-to-core ratio α of eq M1, in `[1, 5]` (paper: 1.0 to 3.5).
     pub alpha: f64,
@@ -69,6 +79,31 @@ pub struct CompositeSpec {
     /// limits and the growth rate of the outline spacing, which do not depend on h0), in
     /// `[1, 8]` (default 1); [`CompositeSpec::uniformly_refined`] sets it.
     pub refinement: f64,
+    /// Width ℓ of the rim's boundary layer in units of R, in `[1e-4, 0.2]`; `Some` lays out
+    /// the rim-resolved band of rows finer across the rim than along it (module `rim`,
+    /// [`CompositeSpec::with_rim_layer`]); `None` (default) the isotropic graded band.
+    pub rim_layer_width: Option<f64>,
+    /// Largest ratio of the outline edge to the first row's spacing in the rim-resolved band,
+    /// in `[1, 1000]` (default 6): the outline edge is capped at this many times ℓ/(5 s).
+    pub rim_max_aspect: f64,
+}
+
+impl std::fmt::Debug for CompositeSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut d = f.debug_struct("CompositeSpec");
+        d.field("alpha", &self.alpha)
+            .field("phi_s", &self.phi_s)
+            .field("target_facets", &self.target_facets)
+            .field("outline_edge", &self.outline_edge)
+            .field("grading", &self.grading)
+            .field("smoothing_passes", &self.smoothing_passes)
+            .field("refinement", &self.refinement);
+        if self.rim_layer_width.is_some() {
+            d.field("rim_layer_width", &self.rim_layer_width)
+                .field("rim_max_aspect", &self.rim_max_aspect);
+        }
+        d.finish()
+    }
 }
 
 impl CompositeSpec {
@@ -82,6 +117,8 @@ impl CompositeSpec {
             grading: 0.25,
             smoothing_passes: 3,
             refinement: 1.0,
+            rim_layer_width: None,
+            rim_max_aspect: 6.0,
         }
     }
 
@@ -111,6 +148,7 @@ impl CompositeSpec {
         self.outline_edge
             .unwrap_or_else(|| (0.5 * h_bg).min(outline.perimeter() / 96.0))
             .min(h_bg)
+            .min(rim::outline_edge_cap(self))
     }
 
     /// The edge length at the outline, h0, that [`composite_vesicle`] builds this spec with
@@ -211,6 +249,13 @@ impl CompositeSpec {
             "refinement",
             self.refinement,
             "[1, 8]",
+        )?;
+        rim::validate_layer(self.rim_layer_width)?;
+        check(
+            (1.0..=1000.0).contains(&self.rim_max_aspect),
+            "rim_max_aspect",
+            self.rim_max_aspect,
+            "[1, 1000]",
         )?;
         check(
             self.smoothing_passes <= 20,
@@ -359,7 +404,12 @@ pub fn composite_vesicle(spec: &CompositeSpec) -> Result<CompositeMesh> {
     let (outline, line) = top::fitted_outline(spec, &guess, &sizing.thetas, area_total, rho)?;
     let sized_line = sizing.sized(line.iter().copied());
     let size_top = |p: [f64; 2]| sizing.top(p, &sized_line);
-    let (top, top_rim) = top::mesh_top(spec, &outline, &line, &rim_theta, rho, &size_top)?;
+    let (top, top_rim) = match spec.rim_layer_width {
+        None => top::mesh_top(spec, &outline, &line, &rim_theta, rho, &size_top)?,
+        Some(l) => {
+            banded::mesh_top_banded(spec, &line, l, sizing.h0, h_rim, &rim_theta, rho, &size_top)?
+        }
+    };
     // Step 4: the facets inside the outline are solid; the 12 sectors; the area 4πR².
     let w = assemble::wedge(
         &top,
