@@ -140,6 +140,7 @@ fn add_step_mode(
 
 /// Reported quantities of a vesicle state.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct VesicleReport {
     /// Total energy / (8πB).
     pub energy_over_8pi_b: f64,

@@ -51,20 +51,10 @@ pub struct ElasticitySection {
 /// The `"vesicle"` JSON output.
 #[derive(Debug, Clone, Serialize)]
 pub struct VesicleOutput {
-    /// Total elastic energy / (8πB).
-    pub energy_over_8pi_b: f64,
-    /// Fluid bending energy / (8πB).
-    pub bending_fluid_over_8pi_b: f64,
-    /// Solid bending energy / (8πB).
-    pub bending_solid_over_8pi_b: f64,
-    /// Strain energy / (8πB).
-    pub strain_over_8pi_b: f64,
-    /// Reduced volume reached.
-    pub reduced_volume: f64,
-    /// Solid area fraction.
-    pub solid_area_fraction: f64,
-    /// Integrated Gaussian curvature of the solid interior (≈ 0 for a developable solid).
-    pub solid_gaussian_curvature: f64,
+    /// The energies, v̄, φs and the solid's integrated Gaussian curvature: the minimiser's own report, its keys at the
+    /// top level of the JSON object (`minimize`'s `serde` feature).
+    #[serde(flatten)]
+    pub report: VesicleReport,
     /// Lowest eigenvalue of the Hessian of the Lagrangian on the constraint tangent space (null if not computed).
     pub lowest_eigenvalue: Option<f64>,
     /// Final Newton step (infinity norm).
@@ -340,23 +330,8 @@ impl VesicleInputs<'_> {
             grand_energy_over_8pi_b,
             ..
         } = relaxed;
-        let VesicleReport {
-            energy_over_8pi_b,
-            bending_fluid_over_8pi_b,
-            bending_solid_over_8pi_b,
-            strain_over_8pi_b,
-            reduced_volume,
-            solid_area_fraction,
-            solid_gaussian_curvature,
-        } = report;
         Ok(VesicleOutput {
-            energy_over_8pi_b,
-            bending_fluid_over_8pi_b,
-            bending_solid_over_8pi_b,
-            strain_over_8pi_b,
-            reduced_volume,
-            solid_area_fraction,
-            solid_gaussian_curvature,
+            report,
             lowest_eigenvalue: outcome.lowest_eigenvalue,
             newton_step: outcome.state.step,
             constraint_residual: outcome.state.constraint_residual,
