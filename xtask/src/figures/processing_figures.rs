@@ -87,6 +87,39 @@ fn predictions(
     landscape: &EnergyLandscape,
     grids: &[Figure2Grid],
 ) -> Result<Vec<Panel>, XtaskError> {
+    panels_over(landscape, grids, |g, d, phi, tau, scale| {
+        let complete = landscape
+            .alphas()
+            .iter()
+            .all(|&a| landscape.curve(a, phi).is_some());
+        match tau.filter(|_| complete) {
+            Some(tau) => Ok(Some(predict_shape(landscape, phi, tau, scale).map_err(
+                |e| {
+                    XtaskError::Compute(format!(
+                        "Figure 2 prediction at {} wt%, D = {d} µm, φs = {phi}: {e}",
+                        g.dppc_wt_percent
+                    ))
+                },
+            )?)),
+            None => Ok(None),
+        }
+    })
+}
+
+/// One panel per composition over the cells (D, φs) of the Figure 2 grids with φs in the landscape's swept range:
+/// `cell(grid, D, φs, τ of the cell if the cooling reaches φs, the line-energy scale of D)` gives each cell's
+/// prediction.
+pub(super) fn panels_over<C>(
+    landscape: &EnergyLandscape,
+    grids: &[Figure2Grid],
+    mut cell: impl FnMut(
+        &Figure2Grid,
+        f64,
+        f64,
+        Option<f64>,
+        &LineEnergyScale,
+    ) -> Result<Option<C>, XtaskError>,
+) -> Result<Vec<Panel<C>>, XtaskError> {
     let base = LineEnergyScale::default();
     let mut out = Vec::new();
     for g in grids {
@@ -97,23 +130,18 @@ fn predictions(
         for (i, &d) in g.diameters_um.iter().enumerate() {
             let scale = LineEnergyScale::try_new(base.bending_kt, base.line_energy_kt_per_nm, d)
                 .map_err(|e| XtaskError::Compute(format!("Figure 2 prediction: {e}")))?;
-            let mut row = Vec::with_capacity(keep.len());
-            for &j in &keep {
-                let phi = g.solid_area_fractions[j];
-                let complete = landscape
-                    .alphas()
-                    .iter()
-                    .all(|&a| landscape.curve(a, phi).is_some());
-                row.push(match g.tension_mn_per_m[i][j].filter(|_| complete) {
-                    Some(tau) => Some(predict_shape(landscape, phi, tau, &scale).map_err(|e| {
-                        XtaskError::Compute(format!(
-                            "Figure 2 prediction at {} wt%, D = {d} µm, φs = {}: {e}",
-                            g.dppc_wt_percent, phi
-                        ))
-                    })?),
-                    None => None,
-                });
-            }
+            let row = keep
+                .iter()
+                .map(|&j| {
+                    cell(
+                        g,
+                        d,
+                        g.solid_area_fractions[j],
+                        g.tension_mn_per_m[i][j],
+                        &scale,
+                    )
+                })
+                .collect::<Result<Vec<_>, _>>()?;
             cells.push(row);
         }
         out.push(Panel {

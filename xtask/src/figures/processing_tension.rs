@@ -5,7 +5,7 @@
 use morphology::{
     fixed_tension::{predict_shape_at_tension, TensionPrediction},
     processing::EnergyLandscape,
-    LineEnergyScale, MorphologyError,
+    MorphologyError,
 };
 use tension::products::Figure2Grid;
 
@@ -13,7 +13,7 @@ use crate::{error::XtaskError, output::write_atomic, plot::Figure, report::Repor
 
 use super::{
     morphology_figures::{alpha_levels, SweepData},
-    processing_figures::{chart, statements, Panel},
+    processing_figures::{chart, panels_over, statements, Panel},
     Options,
 };
 
@@ -72,42 +72,20 @@ fn predictions(
     landscape: &EnergyLandscape,
     grids: &[Figure2Grid],
 ) -> Result<(Vec<Panel<TensionPrediction>>, Vec<Cell>), XtaskError> {
-    let base = LineEnergyScale::default();
-    let (mut panels, mut cells) = (Vec::new(), Vec::new());
-    for g in grids {
-        let keep: Vec<usize> = (0..g.solid_area_fractions.len())
-            .filter(|&j| landscape.covers(g.solid_area_fractions[j]))
-            .collect();
-        let mut columns = Vec::with_capacity(g.diameters_um.len());
-        for (i, &d) in g.diameters_um.iter().enumerate() {
-            let scale = LineEnergyScale::try_new(base.bending_kt, base.line_energy_kt_per_nm, d)
-                .map_err(|e| XtaskError::Compute(format!("Figure 2 at fixed tension: {e}")))?;
-            let mut column = Vec::with_capacity(keep.len());
-            for &j in &keep {
-                let phi = g.solid_area_fractions[j];
-                let Some(tau) = g.tension_mn_per_m[i][j] else {
-                    column.push(None);
-                    continue;
-                };
-                let outcome = predict_shape_at_tension(landscape, phi, tau, &scale);
-                column.push(outcome.as_ref().ok().cloned());
-                cells.push(Cell {
-                    wt: g.dppc_wt_percent,
-                    diameter_um: d,
-                    phi,
-                    tension_mn_per_m: tau,
-                    outcome,
-                });
-            }
-            columns.push(column);
-        }
-        panels.push(Panel {
+    let mut cells = Vec::new();
+    let panels = panels_over(landscape, grids, |g, d, phi, tau, scale| {
+        let Some(tau) = tau else { return Ok(None) };
+        let outcome = predict_shape_at_tension(landscape, phi, tau, scale);
+        let prediction = outcome.as_ref().ok().cloned();
+        cells.push(Cell {
             wt: g.dppc_wt_percent,
-            diameters: g.diameters_um.clone(),
-            phis: keep.iter().map(|&j| g.solid_area_fractions[j]).collect(),
-            cells: columns,
+            diameter_um: d,
+            phi,
+            tension_mn_per_m: tau,
+            outcome,
         });
-    }
+        Ok(prediction)
+    })?;
     Ok((panels, cells))
 }
 
