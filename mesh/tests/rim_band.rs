@@ -3,8 +3,7 @@
 
 mod common;
 
-use common::check_composite;
-use mesh::composite::sector_map;
+use common::{assert_d6_and_mirror_symmetric, check_composite};
 use mesh::composite::MAX_BAND_ANGLE_DEG;
 use mesh::{composite_vesicle, CompositeMesh, CompositeSpec, MeshError};
 use std::collections::HashSet;
@@ -180,31 +179,7 @@ fn band_keeps_bounded_angles_and_the_rest_its_delaunay_quality() {
 #[test]
 fn rim_resolved_mesh_has_exact_d6_and_mirror_symmetry() {
     let m = composite_vesicle(&rim_spec(1e5, 1000.0)).unwrap();
-    let s = &m.surface;
-    let key = |x: f64, y: f64, z: f64| {
-        (
-            (x * 1e9).round() as i64,
-            (y * 1e9).round() as i64,
-            (z * 1e9).round() as i64,
-        )
-    };
-    let set: HashSet<_> = s.positions().iter().map(|p| key(p.x, p.y, p.z)).collect();
-    for p in s.positions() {
-        assert!(set.contains(&key(p.x, -p.y, p.z)));
-        let (x, y) = sector_map(2, p.x, p.y);
-        assert!(set.contains(&key(x, y, p.z)));
-    }
-    let sym = &m.symmetry;
-    let wedge: Vec<_> = (0..s.n_vertices())
-        .filter(|&v| sym.vertex_sector[v] == 0)
-        .collect();
-    assert_eq!(wedge.len(), sym.n_wedge_vertices);
-    for v in 0..s.n_vertices() {
-        let w = s.positions()[wedge[sym.wedge_vertex[v] as usize]];
-        let (x, y) = sector_map(sym.vertex_sector[v] as usize, w.x, w.y);
-        assert!((x - s.positions()[v].x).abs() < 1e-12 && (y - s.positions()[v].y).abs() < 1e-12);
-    }
-    assert_eq!(s.n_facets() % 12, 0);
+    assert_d6_and_mirror_symmetric(&m);
 }
 
 #[test]

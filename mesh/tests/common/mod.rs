@@ -73,3 +73,37 @@ pub fn check_composite(m: &mesh::CompositeMesh, phi_s: f64) {
     );
     assert!(s.volume() > 0.0);
 }
+
+/// Asserts the exact D6 + mirror symmetry of a composite mesh: the set of positions is closed under y → −y and the
+/// 60° rotation, and every vertex is the image of its wedge vertex under its sector map.
+pub fn assert_d6_and_mirror_symmetric(m: &mesh::CompositeMesh) {
+    use mesh::composite::sector_map;
+    use std::collections::HashSet;
+    let s = &m.surface;
+    let key = |x: f64, y: f64, z: f64| {
+        (
+            (x * 1e9).round() as i64,
+            (y * 1e9).round() as i64,
+            (z * 1e9).round() as i64,
+        )
+    };
+    let set: HashSet<_> = s.positions().iter().map(|p| key(p.x, p.y, p.z)).collect();
+    for p in s.positions() {
+        // Mirror y → −y and rotation by 60°.
+        assert!(set.contains(&key(p.x, -p.y, p.z)));
+        let (x, y) = sector_map(2, p.x, p.y);
+        assert!(set.contains(&key(x, y, p.z)));
+    }
+    // Every vertex is the image of its wedge vertex under its sector map.
+    let sym = &m.symmetry;
+    let wedge: Vec<_> = (0..s.n_vertices())
+        .filter(|&v| sym.vertex_sector[v] == 0)
+        .collect();
+    assert_eq!(wedge.len(), sym.n_wedge_vertices);
+    for v in 0..s.n_vertices() {
+        let w = s.positions()[wedge[sym.wedge_vertex[v] as usize]];
+        let (x, y) = sector_map(sym.vertex_sector[v] as usize, w.x, w.y);
+        assert!((x - s.positions()[v].x).abs() < 1e-12 && (y - s.positions()[v].y).abs() < 1e-12);
+    }
+    assert_eq!(s.n_facets() % 12, 0);
+}
