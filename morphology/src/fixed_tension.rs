@@ -98,22 +98,7 @@ pub fn state_at_tension(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| {
             (lo.min(t), hi.max(t))
         });
-    let crossing = |i: usize| {
-        let (t0, t1) = (balance[i], balance[i + 1]);
-        (t0.min(t1) <= reduced_tension && reduced_tension <= t0.max(t1)).then(|| {
-            let s = if t1 == t0 {
-                1.0
-            } else {
-                (reduced_tension - t0) / (t1 - t0)
-            };
-            (i, s)
-        })
-    };
-    let rising = (0..v.len() - 1)
-        .rev()
-        .filter(|&i| balance[i + 1] > balance[i])
-        .find_map(crossing);
-    let found = rising.or_else(|| (0..v.len() - 1).rev().find_map(crossing));
+    let found = crate::processing::stable_crossing(&balance, reduced_tension);
     let Some((i, s)) = found.filter(|_| reduced_tension.is_finite()) else {
         return Err(MorphologyError::TensionNotComputed {
             alpha,

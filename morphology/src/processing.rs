@@ -236,25 +236,31 @@ pub fn reduced_volume_at_tension(
     if target < tau[imin] {
         return (v[imin], Inflation::BelowSweep);
     }
+    let at = stable_crossing(tau, target).map(|(i, s)| v[i] + s * (v[i + 1] - v[i]));
+    (at.unwrap_or(v[imax]), Inflation::Within)
+}
+
+/// Where the sampled `values` cross `target`: the interval i and the fraction s in it (linear between samples) of
+/// the highest crossing on a rising stretch, or failing that (only falling stretches reach it) the highest one. A
+/// state whose tension falls as it inflates is unstable at given tension, so the rising crossing is the stable one.
+pub(crate) fn stable_crossing(values: &[f64], target: f64) -> Option<(usize, f64)> {
     let crossing = |i: usize| {
-        let (t0, t1) = (tau[i], tau[i + 1]);
-        let (lo, hi) = (t0.min(t1), t0.max(t1));
-        (lo <= target && target <= hi).then(|| {
+        let (t0, t1) = (values[i], values[i + 1]);
+        (t0.min(t1) <= target && target <= t0.max(t1)).then(|| {
             let s = if t1 == t0 {
                 1.0
             } else {
                 (target - t0) / (t1 - t0)
             };
-            v[i] + s * (v[i + 1] - v[i])
+            (i, s)
         })
     };
-    // The highest crossing on a rising stretch; failing that (only falling stretches reach it), the highest one.
-    let rising = (0..v.len() - 1)
+    let n = values.len().saturating_sub(1);
+    let rising = (0..n)
         .rev()
-        .filter(|&i| tau[i + 1] > tau[i])
+        .filter(|&i| values[i + 1] > values[i])
         .find_map(crossing);
-    let any = (0..v.len() - 1).rev().find_map(crossing);
-    (rising.or(any).unwrap_or(v[imax]), Inflation::Within)
+    rising.or_else(|| (0..n).rev().find_map(crossing))
 }
 
 /// Every α's energy curve at `phi` (interpolated in φs), in increasing α: an error if `phi` is outside the swept
