@@ -27,8 +27,8 @@ pub use solver::{
 
 #[cfg(feature = "vesicle")]
 pub use vesicle::protocol::{
-    relax_composite, relax_composite_from, BranchTension, Polish, Progress, Protocol, Relaxation,
-    Stage, StageRecord, Start,
+    relax_composite, relax_composite_carried, relax_composite_from, BranchTension, CarriedState,
+    Polish, Progress, Protocol, Relaxation, Stage, StageRecord, Start,
 };
 #[cfg(feature = "vesicle")]
 pub use vesicle::tension_ensemble::{held_volume, tension_weight, TensionProblem, TensionReport};

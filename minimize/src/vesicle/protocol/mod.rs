@@ -35,11 +35,13 @@ use crate::solver::{FrameUpdates, HessianChoice, IterationRecord, Minimizer, Out
 use crate::vesicle::{StepMode, VesicleProblem, VesicleReport};
 
 mod branch;
+mod carried;
 mod relax;
 mod stages;
 
 pub use branch::BranchTension;
-pub use relax::{relax_composite, relax_composite_from};
+pub use carried::CarriedState;
+pub use relax::{relax_composite, relax_composite_carried, relax_composite_from};
 
 /// Which continuation a stage belongs to.
 #[derive(Debug, Clone, Copy, PartialEq)]

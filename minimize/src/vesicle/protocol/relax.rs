@@ -11,7 +11,7 @@ use crate::solver::{HessianChoice, Minimizer, Outcome, Settings};
 use crate::vesicle::{StepMode, VesicleProblem};
 
 use super::stages::{full_space_check, young_of, Continuation, CONVEXIFIED_FAILED_STAGE_BUDGET};
-use super::{Polish, Progress, Protocol, Relaxation, Stage, Start};
+use super::{CarriedState, Polish, Progress, Protocol, Relaxation, Stage, Start};
 use crate::vesicle::MirrorSymmetry;
 
 /// Runs [`Protocol`]: mesh, volume ramp, stiffness ramp, final converged run.
@@ -80,8 +80,33 @@ pub fn relax_composite_from(
     coarse: &Relaxation,
     observer: &mut dyn FnMut(Progress),
 ) -> Result<Relaxation, MinimizeError> {
+    relax_composite_carried(protocol, &CarriedState::of(coarse), observer)
+}
+
+/// [`relax_composite_from`] a [`CarriedState`]: the relaxed state of another resolution of the
+/// same vesicle, or of the same mesh at a neighbouring reduced volume (a warm start along a
+/// sweep), kept in memory or read back from a file.
+///
+/// On the state's own mesh (`carried.spec` equal to the protocol's) the coordinates are taken
+/// as they are; on another mesh they are carried over as [`relax_composite_from`] says. The
+/// protocol then runs from there at the state's Young modulus (capped at the target), and from
+/// its own start if that fails ([`Relaxation::continuation_fallback`]).
+///
+/// ```no_run
+/// use minimize::{relax_composite, relax_composite_carried, CarriedState, Protocol};
+/// let spec = mesh::CompositeSpec::new(1.0, 0.08, 600);
+/// let near = relax_composite(&Protocol::new(spec.clone(), 1e-3, 0.4, 0.985), &mut |_| {}).unwrap();
+/// let next = Protocol::new(spec, 1e-3, 0.4, 0.99);
+/// let r = relax_composite_carried(&next, &CarriedState::of(&near), &mut |_| {}).unwrap();
+/// assert!(r.outcome.state.step < 1e-9);
+/// ```
+pub fn relax_composite_carried(
+    protocol: &Protocol,
+    carried: &CarriedState,
+    observer: &mut dyn FnMut(Progress),
+) -> Result<Relaxation, MinimizeError> {
     protocol.validate()?;
-    let (a, b) = (&protocol.spec, &coarse.mesh.spec);
+    let (a, b) = (&protocol.spec, &carried.spec);
     if a.alpha != b.alpha || a.phi_s != b.phi_s {
         return Err(MinimizeError::InvalidInput {
             field: "coarse relaxation",
@@ -95,29 +120,53 @@ pub fn relax_composite_from(
     let start = Instant::now();
     observer(Progress::Setup("meshing"));
     let mesh = mesh::composite_vesicle(&protocol.spec).map_err(MinimizeError::Mesh)?;
+    let same_mesh = a == b;
+    let source = if same_mesh {
+        None
+    } else {
+        Some(mesh::composite_vesicle(&carried.spec).map_err(MinimizeError::Mesh)?)
+    };
+    let n = 3 * mesh.surface.n_vertices();
+    let source_n = source.as_ref().map_or(n, |m| 3 * m.surface.n_vertices());
+    let lengths_ok = carried.state.len() == source_n
+        && carried
+            .mirrored_state
+            .as_ref()
+            .is_none_or(|m| m.len() == source_n);
+    if !lengths_ok {
+        return Err(MinimizeError::InvalidInput {
+            field: "carried state",
+            value: format!("{} coordinates", carried.state.len()),
+            expected: "three per vertex of the mesh of its spec",
+        });
+    }
     observer(Progress::Setup("carrying the coarse state onto the mesh"));
     // The mirror-symmetric state where the fine run is mirror-reduced: a polished coarse state
     // breaks the symmetry, and its average over the mirror images is no relaxed shape (measured:
     // α = 1.4, φs = 0.08, v̄ = 0.99, 3648 → 7464 facets, t/R = 1e-3: first iterate at E/8πB 1.34
     // from the polished state's average, against a minimum of 1.043).
     let mirrored = protocol.step_mode == StepMode::NormalFluidMirrored;
-    let coarse_x = match &coarse.polish {
-        Some(p) if mirrored => &p.mirrored_state,
-        _ => &coarse.outcome.state.x,
+    let coarse_x = match &carried.mirrored_state {
+        Some(m) if mirrored => m,
+        _ => &carried.state,
     };
-    // A coarse state (flat coordinates) carried onto this mesh's generated positions.
+    // A coarse state (flat coordinates) carried onto this mesh's generated positions, or taken
+    // as it is on its own mesh.
     let carry = |x: &[f64]| {
         let state: Vec<Vector3<f64>> = x
             .chunks_exact(3)
             .map(|c| Vector3::new(c[0], c[1], c[2]))
             .collect();
-        mesh::transfer::transfer(
-            &coarse.mesh.surface,
-            &state,
-            mesh.surface.positions(),
-            mesh::transfer::Interpolation::Phong,
-        )
-        .map_err(MinimizeError::Mesh)
+        match &source {
+            None => Ok(state),
+            Some(source) => mesh::transfer::transfer(
+                &source.surface,
+                &state,
+                mesh.surface.positions(),
+                mesh::transfer::Interpolation::Phong,
+            )
+            .map_err(MinimizeError::Mesh),
+        }
     };
     let mut positions = carry(coarse_x)?;
     // Where the coarse mirror-symmetric state was polished to a lower full-space minimum, the
@@ -127,15 +176,11 @@ pub fn relax_composite_from(
     if mirrored {
         let symmetry = MirrorSymmetry::of_mesh(&mesh)?;
         symmetry.symmetrize(&mut positions);
-        let polished_half_turn = coarse
-            .polish
-            .as_ref()
-            .is_some_and(|p| p.rejected.is_none() && p.half_turn);
-        if polished_half_turn {
-            let mut carried = carry(&coarse.outcome.state.x)?;
-            symmetry.symmetrize_half_turn(&mut carried);
+        if carried.polished_half_turn {
+            let mut state = carry(&carried.state)?;
+            symmetry.symmetrize_half_turn(&mut state);
             carried_polish = Some(
-                carried
+                state
                     .iter()
                     .flat_map(|v| [v.x, v.y, v.z])
                     .collect::<Vec<f64>>(),
@@ -145,7 +190,7 @@ pub fn relax_composite_from(
     // The coarse state is relaxed at its Young modulus: start there (capped at the target), not
     // at the soft start of a fresh run, whose volume stage would first unbend the solid.
     let continued = Protocol {
-        initial_young_modulus: coarse.young_modulus,
+        initial_young_modulus: carried.young_modulus,
         ..protocol.clone()
     };
     match relax_mesh(
