@@ -21,26 +21,29 @@
 //! starting at i, so that n independent jobs (a cluster job array) cover the sweep between them; [`merge`] joins
 //! their files.
 //!
-//! The sweep knows nothing about meshes or solvers: the caller passes a closure that minimises one point, given
-//! the warm-start state of the previous point of its chain, and returns the extra columns and the state, or its own
-//! typed error (kept as [`PointFailure::Solver`] in the report).
+//! The sweep knows nothing about meshes or solvers. With [`run`] the caller passes one closure that minimises a
+//! point, given the warm-start state of the previous point of its chain, and returns the extra columns and the
+//! state, or its own typed error (kept as [`PointFailure::Solver`] in the report). With [`run_checkpointed`] a
+//! point has two stages: a *step* along the chain (the continuation state, written to [`states_dir`] as a NumPy
+//! file per point, so a resumed sweep continues from the same states) and a *finish* from that state, which runs
+//! as its own parallel task: the points of one chain finish in parallel, and the cores stay busy to the end.
 
 mod lock;
 mod results;
+mod run;
+mod states;
 
 use std::{
     collections::BTreeMap,
     path::{Path, PathBuf},
-    sync::Mutex,
-    time::Instant,
 };
-
-use rayon::prelude::*;
 
 use crate::error::{MorphologyError, Result};
 
 pub use lock::OutputLock;
 use results::Layout;
+pub use run::{read_checkpoint, run, run_checkpointed};
+pub use states::{states_dir, Checkpoint};
 
 /// The key columns of every results file, in this order.
 pub const KEY_COLUMNS: [&str; 4] = ["alpha", "solid_area_fraction", "reduced_volume", "facets"];
@@ -389,246 +392,11 @@ pub fn read_results(results: &Path, options: &SweepOptions) -> Result<Vec<(Sweep
     Ok(out)
 }
 
-/// Runs the sweep: every point of the shard not yet in `results` is minimised by `solve` and appended.
-///
-/// `solve(point, warm)` receives the state returned for the previous point of the same chain (or `None`) and
-/// returns the values of `options.value_columns` and the state to pass on, or its typed error (kept in
-/// [`PointFailure::Solver`]; its text goes to the failures file). Values must be finite: a non-finite
-/// value turns the point into a failure, so that no NaN reaches the file. `observe` is called after every point.
-///
-/// ```
-/// use morphology::sweep::{grid, run, SweepOptions, Continuation};
-/// let dir = std::env::temp_dir().join(format!("sweep-doc-{}", std::process::id()));
-/// let file = dir.join("sweep.csv");
-/// let points = grid(&[1.0, 1.4], &[0.02], &[0.98, 0.99], 100);
-/// let opts = SweepOptions { value_columns: vec!["energy_over_8pi_b".into()],
-///                           settings: vec![("thickness_over_radius".into(), 1e-4)], shard: (0, 1),
-///                           continuation: Continuation::Inflating, retry_failed: false };
-/// let solve = |p: &morphology::sweep::SweepPoint, _warm: Option<f64>|
-///     -> Result<(Vec<f64>, f64), std::convert::Infallible> {
-///     Ok((vec![1.0 / (1.0 - p.reduced_volume)], p.reduced_volume))
-/// };
-/// let first = run(&points, &file, &opts, solve, |_| {}).unwrap();
-/// assert_eq!(first.counts(), (4, 0, 0));
-/// let again = run(&points, &file, &opts, solve, |_| {}).unwrap();
-/// assert_eq!(again.counts(), (0, 4, 0)); // resumed: nothing to do
-/// let thinner = SweepOptions { settings: vec![("thickness_over_radius".into(), 1e-5)], ..opts.clone() };
-/// let changed = run(&points, &file, &thinner, solve, |_| {}).unwrap();
-/// assert_eq!(changed.counts(), (4, 0, 0)); // another setting: computed again, not served stale
-/// std::fs::remove_dir_all(dir).unwrap();
-/// ```
-pub fn run<S, E, F, O>(
-    points: &[SweepPoint],
-    results: &Path,
-    options: &SweepOptions,
-    solve: F,
-    observe: O,
-) -> Result<SweepReport<E>>
-where
-    S: Send,
-    E: std::error::Error + Send + Sync + 'static,
-    F: Fn(&SweepPoint, Option<S>) -> std::result::Result<(Vec<f64>, S), E> + Sync,
-    O: Fn(Progress) + Sync,
-{
-    let (shard_i, shard_n) = options.shard;
-    if shard_n == 0 || shard_i >= shard_n {
-        return Err(MorphologyError::OutOfRange {
-            field: "shard",
-            value: format!("{shard_i}/{shard_n}"),
-            valid: "i/n with n >= 1 and 0 <= i < n".into(),
-        });
-    }
-    for p in points {
-        check_point(p)?;
-    }
-    check_options(options)?;
-    check_results_file(results, options)?;
-    let _lock = OutputLock::acquire(results)?;
-    let layout = results_layout(options);
-    let failures_layout = failures_layout(options);
-    let (results_file, done) = results::open_results(results, &layout)?;
-    let failures = failures_path(results);
-    if options.retry_failed && failures.exists() {
-        std::fs::remove_file(&failures).map_err(|e| MorphologyError::ResultsFile {
-            path: failures.display().to_string(),
-            message: format!("cannot remove to retry its points: {e}"),
-        })?;
-    }
-    let failed_before = results::read_failures(&failures, &failures_layout)?;
-    let id = |p: &SweepPoint| identity_cells(p, options).join(",");
-    let failures_file: Mutex<Option<std::fs::File>> = Mutex::new(None);
-    let chains = shard_chains(points, options);
-    let to_run = chains
-        .iter()
-        .flatten()
-        .filter(|&&i| {
-            let k = id(&points[i]);
-            !done.contains(&k) && !failed_before.contains_key(&k)
-        })
-        .count();
-    let file = Mutex::new(results_file);
-    let finished = Mutex::new(0usize);
-    let start = Instant::now();
-    let outcomes: Vec<Vec<(usize, PointOutcome<E>)>> = chains
-        .par_iter()
-        .map(|chain| -> Result<Vec<(usize, PointOutcome<E>)>> {
-            let mut warm: Option<S> = None;
-            let mut out = Vec::with_capacity(chain.len());
-            for &i in chain {
-                let p = &points[i];
-                let key = id(p);
-                if done.contains(&key) {
-                    warm = None;
-                    out.push((i, PointOutcome::Skipped));
-                    continue;
-                }
-                if let Some(message) = failed_before.get(&key) {
-                    warm = None;
-                    out.push((
-                        i,
-                        PointOutcome::Failed(PointFailure::Recorded {
-                            message: message.clone(),
-                            failures_file: failures.clone(),
-                        }),
-                    ));
-                    continue;
-                }
-                let outcome = match solve(p, warm.take()) {
-                    Ok((values, state)) => {
-                        if values.len() != options.value_columns.len() {
-                            PointOutcome::Failed(PointFailure::ValueCount {
-                                returned: values.len(),
-                                expected: options.value_columns.len(),
-                            })
-                        } else if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                            PointOutcome::Failed(PointFailure::NonFinite {
-                                column: options.value_columns[k].clone(),
-                                value: values[k],
-                            })
-                        } else {
-                            let mut cells = identity_cells(p, options);
-                            cells.extend(values.iter().map(f64::to_string));
-                            append_record(&file, results, &cells)?;
-                            warm = Some(state);
-                            PointOutcome::Done(values)
-                        }
-                    }
-                    Err(e) => PointOutcome::Failed(PointFailure::Solver(e)),
-                };
-                if let PointOutcome::Failed(failure) = &outcome {
-                    let mut cells = identity_cells(p, options);
-                    cells.push(failure.to_string().replace(['\n', '\r'], " "));
-                    record_failure(&failures_file, &failures, &failures_layout, &cells)?;
-                }
-                out.push((i, outcome));
-                let n = {
-                    let mut f = finished.lock().unwrap_or_else(|e| e.into_inner());
-                    *f += 1;
-                    *f
-                };
-                let elapsed_s = start.elapsed().as_secs_f64();
-                observe(Progress {
-                    finished: n,
-                    to_run,
-                    elapsed_s,
-                    eta_s: Some(elapsed_s / n as f64 * (to_run - n) as f64),
-                });
-            }
-            Ok(out)
-        })
-        .collect::<Result<_>>()?;
-    let mut by_index: BTreeMap<usize, PointOutcome<E>> = outcomes.into_iter().flatten().collect();
-    let mut report = Vec::with_capacity(by_index.len());
-    for (i, p) in points.iter().enumerate() {
-        if let Some(o) = by_index.remove(&i) {
-            report.push((*p, o));
-        }
-    }
-    Ok(SweepReport { points: report })
-}
-
-/// The chains of this shard (indices into `points`), in a deterministic order (first appearance), each ordered
-/// along v̄ in the direction of `options.continuation`.
-fn shard_chains(points: &[SweepPoint], options: &SweepOptions) -> Vec<Vec<usize>> {
-    let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-    let mut first_seen: Vec<(u64, u64, usize)> = Vec::new();
-    for (i, p) in points.iter().enumerate() {
-        let ck = p.chain_key();
-        let idx = first_seen.iter().position(|k| *k == ck).unwrap_or_else(|| {
-            first_seen.push(ck);
-            first_seen.len() - 1
-        });
-        chains.entry(idx).or_default().push(i);
-    }
-    chains
-        .into_iter()
-        .filter(|(idx, _)| idx % options.shard.1 == options.shard.0)
-        .map(|(_, mut members)| {
-            members.sort_by(|&a, &b| {
-                points[a]
-                    .reduced_volume
-                    .total_cmp(&points[b].reduced_volume)
-            });
-            if options.continuation == Continuation::Deflating {
-                members.reverse();
-            }
-            members
-        })
-        .collect()
-}
-
-/// Appends one failure record (opening the file on the first one), in one write flushed to disk.
-fn record_failure(
-    file: &Mutex<Option<std::fs::File>>,
-    path: &Path,
-    layout: &Layout,
-    cells: &[String],
-) -> Result<()> {
-    let mut guard = file.lock().unwrap_or_else(|e| e.into_inner());
-    let f = match guard.as_mut() {
-        Some(f) => f,
-        None => guard.insert(results::open_failures(path, layout)?),
-    };
-    results::append(f, path, cells)
-}
-
-fn append_record(file: &Mutex<std::fs::File>, path: &Path, cells: &[String]) -> Result<()> {
-    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-    results::append(&mut f, path, cells)
-}
-
-fn check_point(p: &SweepPoint) -> Result<()> {
-    let bad = |field: &'static str, value: f64, valid: &str| MorphologyError::OutOfRange {
-        field,
-        value: value.to_string(),
-        valid: valid.into(),
-    };
-    if !(p.alpha.is_finite() && (1.0..=3.5).contains(&p.alpha)) {
-        return Err(bad(
-            "alpha",
-            p.alpha,
-            "must be in [1, 3.5] (eq M1 with 0 <= a <= 1)",
-        ));
-    }
-    if !(p.solid_area_fraction.is_finite()
-        && p.solid_area_fraction >= 0.0
-        && p.solid_area_fraction < 0.5)
-    {
-        return Err(bad(
-            "solid_area_fraction",
-            p.solid_area_fraction,
-            "must be in [0, 0.5)",
-        ));
-    }
-    if !(p.reduced_volume.is_finite() && p.reduced_volume > 0.0 && p.reduced_volume < 1.0) {
-        return Err(bad("reduced_volume", p.reduced_volume, "must be in (0, 1)"));
-    }
-    Ok(())
-}
-
 /// Joins the results files of several shards of one sweep (`options`' columns and settings) into one, sorted by
 /// key, each row once. Two files that disagree on a row's values are an error; identical duplicates are kept once.
-/// Written atomically; an existing `output` must be a results file of this sweep (it is replaced).
+/// Written atomically; an existing `output` must be a results file of this sweep (it is replaced). The shards'
+/// continuation states ([`states_dir`]) are copied beside the output, so that a run on the merged file continues
+/// from them.
 pub fn merge(inputs: &[&Path], output: &Path, options: &SweepOptions) -> Result<usize> {
     check_options(options)?;
     let layout = results_layout(options);
@@ -664,6 +432,9 @@ pub fn merge(inputs: &[&Path], output: &Path, options: &SweepOptions) -> Result<
     let mut text = header;
     for cells in rows.values() {
         text.push_str(&results::record_line(cells, output)?);
+    }
+    for path in inputs {
+        states::copy_states(&states_dir(path), &states_dir(output))?;
     }
     let tmp = results::sibling(output, &format!(".tmp-{}", std::process::id()));
     std::fs::write(&tmp, &text)

@@ -169,8 +169,10 @@ fn continuation_warm_starts_along_reduced_volume_and_rejects_nan() {
     let file = dir.join("sweep.csv");
     let pts = grid(&[1.4], &[0.04], &[0.99, 0.98, 0.995], 200);
     let report = run(&pts, &file, &options(), solve(Duration::ZERO), |_| {}).unwrap();
-    let lines = data_lines(&file);
-    // Written along increasing v̄; only the first point of the chain is cold.
+    let mut lines = data_lines(&file);
+    // Solved along increasing v̄ (the rows are written as the points finish); only the first point of the chain
+    // is cold.
+    lines.sort_by(|a, b| a.split(',').nth(2).cmp(&b.split(',').nth(2)));
     let v: Vec<f64> = lines
         .iter()
         .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())

@@ -95,7 +95,7 @@ impl CarriedState {
             _ => Err(bad(format!("flag {f}"))),
         };
         let (half_turn, has_mirrored) = (flag(*half_turn)?, flag(*has_mirrored)?);
-        let n_ok = n.fract() == 0.0 && *n >= 0.0 && (*n as usize) % 3 == 0;
+        let n_ok = n.fract() == 0.0 && *n >= 0.0 && (*n as usize).is_multiple_of(3);
         let count = *n as usize * if has_mirrored { 2 } else { 1 };
         if !n_ok || rest.len() != count {
             return Err(bad(format!(
