@@ -108,8 +108,8 @@ fn unknown_figure_is_a_usage_error() {
 }
 
 /// The figures built on the Figure 3 sweep (3, 4, S4 and the predicted Figure 2) from a finished quick sweep: the
-/// results file of a real quick run (`tests/data/quick_fig3_sweep.csv`, written by this code) is put where the run
-/// resumes, so no point is recomputed and the test takes seconds.
+/// results file of a real quick run (`tests/data/quick_fig3_sweep.csv`, written by this code, and one of its
+/// continuation states) is put where the run resumes, so no point is recomputed and the test takes seconds.
 #[test]
 fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
     let dir = std::env::temp_dir().join(format!("xtask-repro-sweep-{}", std::process::id()));
@@ -118,6 +118,14 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
     let fixture =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/quick_fig3_sweep.csv");
     std::fs::copy(&fixture, dir.join("fig3_sweep.csv")).unwrap();
+    // The coarse state of the point the Legendre check relaxes again (the sweep writes one per point; the fixture
+    // keeps that one), so that the check rebuilds the sweep's own fine state from it.
+    let states = dir.join("fig3_sweep.csv.states");
+    std::fs::create_dir_all(&states).unwrap();
+    for e in std::fs::read_dir(fixture.with_extension("csv.states")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), states.join(e.file_name())).unwrap();
+    }
     let out = xtask()
         .args([
             "reproduce-figures",
@@ -147,7 +155,7 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         assert!([30.0, 50.0, 70.0].contains(&r[0]));
         assert!((0.02..=0.08 + 1e-12).contains(&r[2]));
         assert!(r[3] > 0.0 && r[4] > 0.0, "taut vesicles: {r:?}");
-        assert!((0.985..=0.995).contains(&r[5]));
+        assert!((0.99..=0.999).contains(&r[5]));
         assert!([-1.0, 0.0, 1.0].contains(&r[6]));
         assert!([1.0, 1.4, 2.1].contains(&r[7]));
         assert!(r[10] >= 0.0);
@@ -194,11 +202,11 @@ fn sweep_figures_and_the_predicted_processing_space_from_a_finished_sweep() {
         timing.contains(&format!("Summed solver time: {total:.0} s")),
         "{total}: {timing}"
     );
-    for alpha in ["| 1 | 6 |", "| 1.4 | 6 |", "| 2.1 | 6 |"] {
+    for alpha in ["| 1 | 8 |", "| 1.4 | 8 |", "| 2.1 | 8 |"] {
         assert!(timing.contains(alpha), "{alpha}: {timing}");
     }
-    // The Legendre check, with at least one point relaxed again (the sweep is deterministic: the same
-    // energy to 10⁻⁹ relative) and its tension along its own branch equal to its multiplier.
+    // The Legendre check, with at least one point relaxed again from the sweep's coarse state (deterministic: the
+    // same energy to 10⁻⁹ relative) and its tension along its own branch equal to its multiplier.
     let legendre = report
         .split("## Tension as the Legendre transform of the energy")
         .nth(1)

@@ -115,7 +115,7 @@ fn three_shards_merged_resume_to_the_results_of_one_run() {
     assert_eq!(resumed["sweep"]["skipped"], 6, "{resumed}");
     assert_eq!(resumed["sweep"]["done"], 0);
     assert_eq!(std::fs::read(dir.join("sweep.csv")).unwrap(), merged_text);
-    // One unsharded run from scratch (one thread: its rows in grid order, which is the merged file's key order).
+    // One unsharded run from scratch (its rows in the order the points finished; the merged file's in key order).
     let fresh_dir = workdir("merge-fresh");
     std::fs::write(fresh_dir.join("s.toml"), SCENE).unwrap();
     let fresh = json(
@@ -125,9 +125,15 @@ fn three_shards_merged_resume_to_the_results_of_one_run() {
             .unwrap(),
     );
     assert_eq!(fresh["sweep"]["done"], 6, "{fresh}");
+    let mut one_run = without_times(&fresh_dir.join("sweep.csv"));
+    one_run[1..].sort_by(|a, b| {
+        let key =
+            |r: &[String]| -> Vec<f64> { r[..4].iter().map(|c| c.parse().unwrap()).collect() };
+        key(a).partial_cmp(&key(b)).unwrap()
+    });
     assert_eq!(
         without_times(&dir.join("sweep.csv")),
-        without_times(&fresh_dir.join("sweep.csv")),
+        one_run,
         "the merged file equals one run's, byte for byte but the timings"
     );
     assert_eq!(resumed["selection"], fresh["selection"]);
@@ -415,8 +421,8 @@ fn merged_quick_shards_draw_the_figures_of_one_run() {
     for (i, s) in shards.iter().enumerate() {
         assert_eq!(
             s.lines().count(),
-            1 + 6,
-            "shard {i}: two chains of three points"
+            1 + 8,
+            "shard {i}: two chains of four points"
         );
         std::fs::write(dir.join(format!("shard-{i}.csv")), s).unwrap();
     }
@@ -454,7 +460,7 @@ fn merged_quick_shards_draw_the_figures_of_one_run() {
         assert!(!stderr.contains("ETA"), "no point was computed: {stderr}");
         let report = std::fs::read_to_string(dir.join(out_dir).join("REPORT.md")).unwrap();
         assert!(
-            report.contains("0 points computed, 18 already in the file"),
+            report.contains("0 points computed, 24 already in the file"),
             "{report}"
         );
     }

@@ -228,8 +228,13 @@ fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
     assert_eq!(k.len() + failed, 6, "{k:?}");
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.ends_with('\n'));
-    // The interrupted-and-resumed results equal an uninterrupted run's (every point starts from its own two-cap
-    // embedding, so a restart cannot change a value): all columns but the timings, to 1e-12 relative.
+    // The interrupted-and-resumed results equal an uninterrupted run's byte for byte but the timings: each chain
+    // continues from the coarse states the killed run wrote (`kill.csv.states/`), so every relaxation starts
+    // from the same state as in one uninterrupted run.
+    assert!(
+        morphology::sweep::states_dir(&csv).is_dir(),
+        "the continuation states are kept beside the results"
+    );
     let fresh_dir = workdir("kill-fresh");
     let fresh_file = fresh_dir.join("kill.toml");
     std::fs::copy(&file, &fresh_file).unwrap();
@@ -254,19 +259,20 @@ fn sweep_killed_with_sigkill_resumes_every_point_exactly_once() {
         resumed.keys().collect::<Vec<_>>(),
         fresh.keys().collect::<Vec<_>>()
     );
+    let mut warm = 0;
     for (key, a) in &resumed {
         let b = &fresh[key];
         for (col, (x, y)) in header.iter().zip(a.iter().zip(b)) {
             if col.contains("seconds") {
                 continue;
             }
-            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
-            assert!(
-                (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1e-300),
-                "{key} {col}: resumed {x} vs uninterrupted {y}"
-            );
+            assert_eq!(x, y, "{key} {col}: resumed vs uninterrupted");
+            if col == "coarse_start" && x == "1" {
+                warm += 1;
+            }
         }
     }
+    assert!(warm >= 2, "the chains' later points start warm: {warm}");
     let _ = std::fs::remove_dir_all(fresh_dir);
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -27,12 +27,17 @@ mod point;
 mod result;
 mod rows;
 mod settings;
+mod state;
 mod sweep;
 
-pub use point::{point_protocol, relax_protocol, solve_point, PointError, PointSettings};
-pub use result::{PointResult, RowError, VALUE_COLUMNS};
+pub use point::{
+    coarse_state, fine_relaxation, finish_point, point_protocol, point_spec, relax_protocol,
+    solve_point, PointError, PointSettings,
+};
+pub use result::{PointResult, RowError, Start, VALUE_COLUMNS};
 pub use rows::{read_rows, selections, Row};
 pub use settings::{protocol_fingerprint, SWEEP_PROTOCOL_VERSION};
+pub use state::CoarseState;
 pub use sweep::{run_sweep, sweep_options, value_columns};
 
 /// Poisson ratio of the solid (paper: 0.4), the default of every sweep.

@@ -1,10 +1,18 @@
-//! One sweep point: the protocol at a resolution, one relaxation, and both resolutions into a [`PointResult`].
+//! One sweep point: the protocol at a resolution, one relaxation, and both resolutions into a [`PointResult`]: the
+//! coarse mesh first ([`coarse_state`], cold or from the previous point's coarse state), then the fine mesh from
+//! it ([`finish_point`], mesh continuation).
 
-use minimize::{relax_composite, MinimizeError, Par, Protocol};
+use minimize::{
+    relax_composite, relax_composite_carried, CarriedState, MinimizeError, Par, Protocol,
+    Relaxation,
+};
 use morphology::sweep::SweepPoint;
 use thiserror::Error;
 
-use super::result::PointResult;
+use super::{
+    result::{PointResult, Start},
+    state::CoarseState,
+};
 
 /// Solver settings of one sweep point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,20 +61,6 @@ pub enum PointError {
     },
 }
 
-/// One relaxation at a given target facet count, with the parallelism of the factorisations switched off.
-///
-/// The composite mesh refines its outline to `min(h_bg/2, P/96)` whatever the target (`mesh::composite_vesicle`),
-/// so a smaller target alone hardly coarsens it (measured: targets 200 and 400 give 3264 and 3360 facets). The
-/// coarse level therefore also scales the outline edge by the same factor as the background edge,
-/// h0_c = h0_f √(N_f/N_c), so that every edge length grows by √(N_f/N_c) and h ∝ N^{-1/2} holds.
-fn relax(
-    p: &SweepPoint,
-    facets: usize,
-    s: &PointSettings,
-) -> Result<minimize::Relaxation, PointError> {
-    relax_protocol(&point_protocol(p, facets, s)?, facets)
-}
-
 /// Runs a protocol of [`point_protocol`] at `facets` target facets, its error naming the resolution.
 pub fn relax_protocol(
     protocol: &Protocol,
@@ -78,8 +72,36 @@ pub fn relax_protocol(
     })
 }
 
-/// The protocol of one relaxation of a sweep point at `facets` target facets (mesh spec, t/R, ν, v̄; sequential
-/// factorisations); below the point's own facets the outline edge is scaled with the background edge.
+/// The mesh spec of a sweep point at `facets` target facets.
+///
+/// The composite mesh refines its outline to `min(h_bg/2, P/96)` whatever the target (`mesh::composite_vesicle`),
+/// so a smaller target alone hardly coarsens it (measured: targets 200 and 400 give 3264 and 3360 facets). Below
+/// the point's own facets the outline edge is therefore scaled by the same factor as the background edge,
+/// h0_c = h0_f √(N_f/N_c), so that every edge length grows by √(N_f/N_c) and h ∝ N^{-1/2} holds.
+///
+/// ```
+/// let p = morphology::sweep::SweepPoint { alpha: 1.0, solid_area_fraction: 0.08, reduced_volume: 0.99, facets: 800 };
+/// assert!(xtask::engine::point_spec(&p, 800).unwrap().outline_edge.is_none());
+/// assert!(xtask::engine::point_spec(&p, 200).unwrap().outline_edge.is_some());
+/// ```
+pub fn point_spec(p: &SweepPoint, facets: usize) -> Result<mesh::CompositeSpec, PointError> {
+    let mut spec = mesh::CompositeSpec::new(p.alpha, p.solid_area_fraction, facets);
+    if facets < p.facets {
+        let h_bg = |n: usize| (16.0 * std::f64::consts::PI / (3f64.sqrt() * n as f64)).sqrt();
+        let perimeter =
+            mesh::Outline::with_area(p.alpha, 4.0 * std::f64::consts::PI * p.solid_area_fraction)?
+                .perimeter();
+        let h0_fine = (0.5 * h_bg(p.facets))
+            .min(perimeter / 96.0)
+            .min(h_bg(p.facets));
+        spec =
+            spec.with_outline_edge((h0_fine * (p.facets as f64 / facets as f64).sqrt()).min(0.5));
+    }
+    Ok(spec)
+}
+
+/// The protocol of one relaxation of a sweep point at `facets` target facets ([`point_spec`], t/R, ν, v̄;
+/// sequential factorisations).
 ///
 /// ```
 /// use xtask::engine::{point_protocol, PointSettings};
@@ -95,18 +117,7 @@ pub fn point_protocol(
     facets: usize,
     s: &PointSettings,
 ) -> Result<Protocol, PointError> {
-    let mut spec = mesh::CompositeSpec::new(p.alpha, p.solid_area_fraction, facets);
-    if facets < p.facets {
-        let h_bg = |n: usize| (16.0 * std::f64::consts::PI / (3f64.sqrt() * n as f64)).sqrt();
-        let perimeter =
-            mesh::Outline::with_area(p.alpha, 4.0 * std::f64::consts::PI * p.solid_area_fraction)?
-                .perimeter();
-        let h0_fine = (0.5 * h_bg(p.facets))
-            .min(perimeter / 96.0)
-            .min(h_bg(p.facets));
-        spec =
-            spec.with_outline_edge((h0_fine * (p.facets as f64 / facets as f64).sqrt()).min(0.5));
-    }
+    let spec = point_spec(p, facets)?;
     let mut protocol = Protocol::new(
         spec,
         s.thickness_over_radius,
@@ -118,21 +129,81 @@ pub fn point_protocol(
     Ok(protocol)
 }
 
-/// Minimises one sweep point at both resolutions (the coarse one first) into its [`PointResult`].
-pub fn solve_point(p: &SweepPoint, s: &PointSettings) -> Result<PointResult, PointError> {
-    let coarse = relax(p, s.coarse_facets, s)?;
-    let fine = relax(p, p.facets, s)?;
-    let multiplier = |r: &minimize::Relaxation, k: usize| -> Result<f64, PointError> {
-        let m = &r.outcome.state.multipliers;
-        m.get(k)
-            .copied()
-            .ok_or(PointError::MultiplierCount { found: m.len() })
+/// Relaxes `protocol` from `from` if given (and from its own start if that fails), else from its own start; the
+/// error names the resolution.
+fn relax_from(
+    protocol: &Protocol,
+    facets: usize,
+    from: Option<&CarriedState>,
+) -> Result<(Relaxation, Start), PointError> {
+    let Some(from) = from else {
+        return Ok((relax_protocol(protocol, facets)?, Start::Cold));
     };
-    let (ef, ec) = (
-        fine.report.energy_over_8pi_b,
-        coarse.report.energy_over_8pi_b,
-    );
-    let (nf, nc) = (fine.mesh.surface.n_facets(), coarse.mesh.surface.n_facets());
+    let r = relax_composite_carried(protocol, from, &mut |_| {}).map_err(|source| {
+        PointError::Relax {
+            target_facets: facets,
+            source,
+        }
+    })?;
+    let start = if r.continuation_fallback.is_some() {
+        Start::FellBack
+    } else {
+        Start::Carried
+    };
+    Ok((r, start))
+}
+
+fn multiplier(r: &Relaxation, k: usize) -> Result<f64, PointError> {
+    let m = &r.outcome.state.multipliers;
+    m.get(k)
+        .copied()
+        .ok_or(PointError::MultiplierCount { found: m.len() })
+}
+
+/// The coarse relaxation of a sweep point (the error-estimate mesh, [`PointSettings::coarse_facets`]): from the
+/// coarse state `warm` of the previous point of its chain (same mesh, neighbouring v̄, full stiffness) if given,
+/// else from the protocol's two-cap start.
+pub fn coarse_state(
+    p: &SweepPoint,
+    s: &PointSettings,
+    warm: Option<&CoarseState>,
+) -> Result<CoarseState, PointError> {
+    let protocol = point_protocol(p, s.coarse_facets, s)?;
+    let (r, start) = relax_from(&protocol, s.coarse_facets, warm.map(|w| &w.carried))?;
+    Ok(CoarseState {
+        coarse_facets: s.coarse_facets,
+        energy_over_8pi_b: r.report.energy_over_8pi_b,
+        fluid_area_multiplier: multiplier(&r, 1)?,
+        iterations: r.iterations,
+        seconds: r.seconds,
+        mesh_facets: r.mesh.surface.n_facets(),
+        start,
+        carried: CarriedState::of(&r),
+    })
+}
+
+/// The fine relaxation of a sweep point, continued from its relaxed coarse mesh (mesh continuation), and where
+/// it started. Deterministic: from the same coarse state (`morphology::sweep::read_checkpoint` gives back the
+/// sweep's) it is the sweep's fine state.
+pub fn fine_relaxation(
+    p: &SweepPoint,
+    s: &PointSettings,
+    coarse: &CoarseState,
+) -> Result<(Relaxation, Start), PointError> {
+    let protocol = point_protocol(p, p.facets, s)?;
+    relax_from(&protocol, p.facets, Some(&coarse.carried))
+}
+
+/// The fine relaxation of a sweep point, continued from its relaxed coarse mesh (so that both levels of the
+/// error estimate are one branch), and both levels into its [`PointResult`].
+pub fn finish_point(
+    p: &SweepPoint,
+    s: &PointSettings,
+    coarse: &CoarseState,
+) -> Result<PointResult, PointError> {
+    let (fine, fine_start) = fine_relaxation(p, s, coarse)?;
+    let (ef, ec) = (fine.report.energy_over_8pi_b, coarse.energy_over_8pi_b);
+    let (nf, nc) = (fine.mesh.surface.n_facets(), coarse.mesh_facets);
     let ratio = nf as f64 / nc as f64;
     if ratio.is_nan() || ratio <= 1.0 {
         return Err(PointError::NotCoarser {
@@ -163,12 +234,19 @@ pub fn solve_point(p: &SweepPoint, s: &PointSettings) -> Result<PointResult, Poi
         solid_area_multiplier: multiplier(&fine, 0)?,
         fluid_area_multiplier: multiplier(&fine, 1)?,
         volume_multiplier: multiplier(&fine, 2)?,
-        coarse_fluid_area_multiplier: multiplier(&coarse, 1)?,
+        coarse_fluid_area_multiplier: coarse.fluid_area_multiplier,
         mesh_facets: nf,
         coarse_mesh_facets: nc,
         coarse_iterations: coarse.iterations,
         coarse_seconds: coarse.seconds,
+        coarse_start: coarse.start,
+        fine_start,
     })
+}
+
+/// Minimises one sweep point on its own: the coarse mesh from the two-cap start, then the fine mesh from it.
+pub fn solve_point(p: &SweepPoint, s: &PointSettings) -> Result<PointResult, PointError> {
+    finish_point(p, s, &coarse_state(p, s, None)?)
 }
 
 #[cfg(test)]

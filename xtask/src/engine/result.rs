@@ -4,7 +4,7 @@ use thiserror::Error;
 
 /// Columns of a sweep results file after the key columns (`morphology::sweep::KEY_COLUMNS`) and the settings, in
 /// the order of [`PointResult::to_row`].
-pub const VALUE_COLUMNS: [&str; 25] = [
+pub const VALUE_COLUMNS: [&str; 27] = [
     "energy_over_8pi_b",
     "energy_error_estimate",
     "energy_richardson_over_8pi_b",
@@ -30,7 +30,39 @@ pub const VALUE_COLUMNS: [&str; 25] = [
     "coarse_mesh_facets",
     "coarse_iterations",
     "coarse_seconds",
+    "coarse_start",
+    "fine_start",
 ];
+
+/// Where a relaxation of a sweep point started (columns `coarse_start` and `fine_start`: 0, 1, 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// 0: from the protocol's own two-cap start at a soft solid.
+    Cold,
+    /// 1: from a relaxed state: the coarse mesh from the previous point of its chain, the fine mesh from this
+    /// point's coarse state (mesh continuation), each at full stiffness.
+    Carried,
+    /// 2: the run from the relaxed state failed, and the protocol ran again from its own start.
+    FellBack,
+}
+
+impl Start {
+    /// The column value.
+    pub fn code(self) -> f64 {
+        match self {
+            Self::Cold => 0.0,
+            Self::Carried => 1.0,
+            Self::FellBack => 2.0,
+        }
+    }
+
+    /// The start of a column value.
+    pub fn from_code(code: f64) -> Option<Self> {
+        [Self::Cold, Self::Carried, Self::FellBack]
+            .into_iter()
+            .find(|s| s.code() == code)
+    }
+}
 
 /// One sweep point relaxed at both resolutions: the fine mesh's energy and diagnostics, the coarse mesh's energy,
 /// and the two-level error estimate (energies in units of 8πB, B = R = 1).
@@ -85,6 +117,10 @@ pub struct PointResult {
     pub coarse_iterations: usize,
     /// Wall time of the coarse run, s.
     pub coarse_seconds: f64,
+    /// Where the coarse run started.
+    pub coarse_start: Start,
+    /// Where the fine run started.
+    pub fine_start: Start,
 }
 
 /// A row of values that is not a [`PointResult`].
@@ -107,6 +143,14 @@ pub enum RowError {
     /// `saddle_checked` is neither 0 nor 1.
     #[error("`saddle_checked` = {0} is not 0 or 1")]
     NotAFlag(f64),
+    /// A start column holds a value that is no [`Start`] code.
+    #[error("`{column}` = {value} is not a start (0 cold, 1 carried, 2 fell back)")]
+    NotAStart {
+        /// The column.
+        column: &'static str,
+        /// The value.
+        value: f64,
+    },
 }
 
 impl PointResult {
@@ -114,17 +158,19 @@ impl PointResult {
     ///
     /// ```
     /// use xtask::engine::{PointResult, VALUE_COLUMNS};
-    /// let mut values = [0.5; 25];
+    /// let mut values = [0.5; 27];
     /// let (flag, count) = (11, 15);
     /// values[flag] = 1.0;
     /// values[count] = 12.0;
     /// for k in [21, 22, 23] { values[k] = 800.0; }
+    /// values[25] = 0.0;
+    /// values[26] = 1.0;
     /// let r = PointResult::from_row(&values).unwrap();
     /// assert_eq!(r.lowest_eigenvalue, Some(0.5));
     /// assert_eq!((r.iterations, VALUE_COLUMNS[count]), (12, "iterations"));
     /// assert_eq!(r.to_row(), values);
     /// ```
-    pub fn to_row(&self) -> [f64; 25] {
+    pub fn to_row(&self) -> [f64; 27] {
         [
             self.energy_over_8pi_b,
             self.energy_error_estimate,
@@ -155,12 +201,14 @@ impl PointResult {
             self.coarse_mesh_facets as f64,
             self.coarse_iterations as f64,
             self.coarse_seconds,
+            self.coarse_start.code(),
+            self.fine_start.code(),
         ]
     }
 
     /// The result of a row of [`VALUE_COLUMNS`] values (the inverse of [`Self::to_row`]).
     pub fn from_row(values: &[f64]) -> Result<Self, RowError> {
-        let v: &[f64; 25] = values.try_into().map_err(|_| RowError::Width {
+        let v: &[f64; 27] = values.try_into().map_err(|_| RowError::Width {
             found: values.len(),
         })?;
         let count = |k: usize| {
@@ -173,6 +221,12 @@ impl PointResult {
                     value: x,
                 })
             }
+        };
+        let start = |k: usize| {
+            Start::from_code(v[k]).ok_or(RowError::NotAStart {
+                column: VALUE_COLUMNS[k],
+                value: v[k],
+            })
         };
         let lowest_eigenvalue = match v[11] {
             1.0 => Some(v[10]),
@@ -204,6 +258,8 @@ impl PointResult {
             coarse_mesh_facets: count(22)?,
             coarse_iterations: count(23)?,
             coarse_seconds: v[24],
+            coarse_start: start(25)?,
+            fine_start: start(26)?,
         })
     }
 }
@@ -216,8 +272,10 @@ mod tests {
     /// names of the columns match the fields they are written from.
     #[test]
     fn each_column_round_trips_in_its_place() {
-        let mut values: Vec<f64> = (0..25).map(|k| k as f64 + 0.25).collect();
+        let mut values: Vec<f64> = (0..27).map(|k| k as f64 + 0.25).collect();
         values[11] = 1.0;
+        values[25] = 2.0;
+        values[26] = 1.0;
         for k in [15, 21, 22, 23] {
             values[k] = 1000.0 + k as f64;
         }
@@ -225,6 +283,10 @@ mod tests {
         assert_eq!(r.to_row().to_vec(), values);
         assert_eq!(r.energy_over_8pi_b, values[0]);
         assert_eq!(r.coarse_seconds, values[24]);
+        assert_eq!(
+            (r.coarse_start, r.fine_start),
+            (Start::FellBack, Start::Carried)
+        );
         assert_eq!(r.mesh_facets, 1021);
         assert_eq!(r.fluid_area_multiplier, values[18]);
         assert_eq!(VALUE_COLUMNS[18], "fluid_area_multiplier");
@@ -236,10 +298,10 @@ mod tests {
 
     #[test]
     fn bad_rows_name_the_column() {
-        let mut values = vec![1.0; 25];
+        let mut values = vec![1.0; 27];
         assert_eq!(
-            PointResult::from_row(&values[..24]),
-            Err(RowError::Width { found: 24 })
+            PointResult::from_row(&values[..26]),
+            Err(RowError::Width { found: 26 })
         );
         values[22] = 1.5;
         let e = PointResult::from_row(&values).unwrap_err().to_string();
@@ -247,5 +309,9 @@ mod tests {
         values[22] = 1.0;
         values[11] = 0.5;
         assert_eq!(PointResult::from_row(&values), Err(RowError::NotAFlag(0.5)));
+        values[11] = 1.0;
+        values[26] = 3.0;
+        let e = PointResult::from_row(&values).unwrap_err().to_string();
+        assert!(e.contains("fine_start") && e.contains('3'), "{e}");
     }
 }

@@ -1,11 +1,13 @@
-//! Running (or resuming) a composite-vesicle sweep with [`solve_point`] per point.
+//! Running (or resuming) a composite-vesicle sweep: along each chain the coarse relaxations in order, each from
+//! the previous one's state ([`coarse_state`]), and every point's fine relaxation from its coarse state
+//! ([`finish_point`]) as its own parallel task (`morphology::sweep::run_checkpointed`).
 
 use std::path::Path;
 
 use morphology::sweep::{self, Continuation, SweepOptions, SweepPoint, SweepReport};
 
 use super::{
-    point::{solve_point, PointError, PointSettings},
+    point::{coarse_state, finish_point, PointError, PointSettings},
     result::VALUE_COLUMNS,
 };
 use crate::error::XtaskError;
@@ -21,7 +23,7 @@ pub fn value_columns() -> Vec<String> {
 /// ```
 /// let s = xtask::engine::PointSettings { thickness_over_radius: 1e-3, poisson_ratio: 0.4, coarse_facets: 200 };
 /// let o = xtask::engine::sweep_options(&s, (1, 3), false);
-/// assert_eq!((o.shard, o.value_columns.len()), ((1, 3), 25));
+/// assert_eq!((o.shard, o.value_columns.len()), ((1, 3), 27));
 /// assert_eq!(o.settings[0], ("thickness_over_radius".to_string(), 1e-3));
 /// ```
 pub fn sweep_options(
@@ -39,7 +41,8 @@ pub fn sweep_options(
 }
 
 /// Runs (or resumes) a sweep into `results`, printing a progress line (points done/total, ETA) and every failure
-/// on stderr, prefixed by `tag`.
+/// on stderr, prefixed by `tag`. The coarse states are kept in `morphology::sweep::states_dir(results)`, so a
+/// resumed sweep continues its chains from the states an uninterrupted one would have used.
 pub fn run_sweep(
     tag: &str,
     points: &[SweepPoint],
@@ -49,19 +52,21 @@ pub fn run_sweep(
     retry_failed: bool,
 ) -> Result<SweepReport<PointError>, XtaskError> {
     let options = sweep_options(settings, shard, retry_failed);
-    let report = sweep::run(
+    let failed = |p: &SweepPoint, e: &PointError| {
+        eprintln!(
+            "[{tag}] point α = {}, φs = {}, v̄ = {}, {} facets failed: {e}",
+            p.alpha, p.solid_area_fraction, p.reduced_volume, p.facets
+        );
+    };
+    let report = sweep::run_checkpointed(
         points,
         results,
         &options,
-        |p, _warm: Option<()>| {
-            let r = solve_point(p, settings).map(|v| (v.to_row().to_vec(), ()));
-            if let Err(e) = &r {
-                eprintln!(
-                    "[{tag}] point α = {}, φs = {}, v̄ = {}, {} facets failed: {e}",
-                    p.alpha, p.solid_area_fraction, p.reduced_volume, p.facets
-                );
-            }
-            r
+        |p, warm| coarse_state(p, settings, warm).inspect_err(|e| failed(p, e)),
+        |p, coarse| {
+            finish_point(p, settings, coarse)
+                .map(|v| v.to_row().to_vec())
+                .inspect_err(|e| failed(p, e))
         },
         |pr| {
             let eta = pr.eta_s.map_or("?".to_string(), |s| format!("{s:.0} s"));

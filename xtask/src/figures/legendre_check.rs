@@ -3,8 +3,8 @@
 //! minimisation (τ = −∂E*/∂A_f = ν from L = E + Σ ν (c − c₀)).
 //!
 //! # Branches
-//! Every sweep point is relaxed from its own start, so neighbouring v̄ of a curve can end on different branches of
-//! minima (measured at α = 1.4, φs = 0.02 on the full grid: the solid's integrated Gaussian curvature jumps from
+//! Neighbouring v̄ of a curve can end on different branches of minima (each point's relaxation moves from its
+//! neighbour's state, or from its own start) (measured at α = 1.4, φs = 0.02 on the full grid: the solid's integrated Gaussian curvature jumps from
 //! 6.6·10⁻³ to 1.03·10⁻² between v̄ = 0.983 and 0.985). A finite difference across two minima is the derivative of
 //! neither. The discrete first law measures it: on one branch E(v̄₂) − E(v̄₁) is the integral of ∂e/∂v̄ = −ν_V/6
 //! (the volume multiplier; the envelope theorem on a fixed mesh) up to the trapezoid's truncation
@@ -13,15 +13,16 @@
 //! agrees).
 //!
 //! Where the curve's tension misses the multiplier (or, when nothing misses, at the point with the largest
-//! difference relative to its estimate, so that this path always runs), the point is relaxed again with the sweep's
-//! settings (it is deterministic: the same state, checked on its energy to 10⁻⁹ relative) and its tension is taken
+//! difference relative to its estimate, so that this path always runs), the point's fine mesh is relaxed again from
+//! the coarse state the sweep wrote (deterministic: the same state, checked on its energy to 10⁻⁹ relative) and its
+//! tension is taken
 //! along its own branch ([`minimize::Relaxation::fluid_tension_along_branch`]: re-converged energies at
 //! A_f (1 ± h), (1 ± 2h) with V and A_s held). That is the Legendre transform of the state itself; it is compared
 //! with the state's multiplier within its truncation plus the multiplier's discretisation error |ν_f − ν_c|.
 
 use std::{fmt::Write as _, time::Instant};
 
-use morphology::legendre;
+use morphology::{legendre, sweep::read_checkpoint};
 use rayon::prelude::*;
 
 use super::{
@@ -29,7 +30,10 @@ use super::{
     Options,
 };
 use crate::{
-    engine::{point_protocol, relax_protocol, PointError, PointSettings, POISSON_RATIO},
+    engine::{
+        coarse_state, fine_relaxation, point_protocol, sweep_options, CoarseState, PointError,
+        PointSettings, POISSON_RATIO,
+    },
     error::XtaskError,
     output::Csv,
     report::Report,
@@ -43,6 +47,10 @@ const SAME_STATE: f64 = 1e-9;
 /// Relative fluid-area step of the branch tension (v̄ changes by 1.5 h: far inside the grid's spacing and the
 /// distance to v̄ = 1 of the most inflated point, 10⁻³).
 const BRANCH_STEP: f64 = 5e-5;
+
+/// Newton iterations of each re-converged minimum of the branch tension: the stiffest states of the quick grid
+/// (α = 1, φs = 0.08, v̄ = 0.997, τR²/B ≈ 7·10³) creep to the 10⁻⁹ step and used up the protocol's 200 (measured).
+const BRANCH_ITERATIONS: usize = 1000;
 
 /// One point of the curve check.
 struct CurvePoint {
@@ -185,8 +193,13 @@ enum BranchError {
     Tension(#[source] minimize::MinimizeError),
 }
 
-/// Relaxes the point again with the sweep's settings and takes its tension along its branch.
-fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint, BranchError> {
+/// Relaxes the point's fine mesh again from the coarse state the sweep wrote (the sweep's own fine state; from a
+/// cold coarse relaxation if the state file is gone) and takes its tension along its branch.
+fn branch_point(
+    c: &CurvePoint,
+    settings: &PointSettings,
+    results: &std::path::Path,
+) -> Result<BranchPoint, BranchError> {
     let start = Instant::now();
     let point = morphology::sweep::SweepPoint {
         alpha: c.alpha,
@@ -195,9 +208,20 @@ fn branch_point(c: &CurvePoint, settings: &PointSettings) -> Result<BranchPoint,
         facets: c.facets,
     };
     let protocol = point_protocol(&point, c.facets, settings)?;
-    let mut r = relax_protocol(&protocol, c.facets)?;
+    let options = sweep_options(settings, (0, 1), false);
+    let coarse = match read_checkpoint::<CoarseState>(results, &options, &point) {
+        Some(s) => s,
+        None => coarse_state(&point, settings, None)?,
+    };
+    let (mut r, _) = fine_relaxation(&point, settings, &coarse)?;
     let t = r
-        .fluid_tension_along_branch(&protocol.settings, BRANCH_STEP)
+        .fluid_tension_along_branch(
+            &minimize::Settings {
+                max_iterations: BRANCH_ITERATIONS,
+                ..protocol.settings.clone()
+            },
+            BRANCH_STEP,
+        )
         .map_err(BranchError::Tension)?;
     Ok(BranchPoint {
         energy_change: (r.report.energy_over_8pi_b - c.energy).abs() / c.energy.abs(),
@@ -332,7 +356,7 @@ fn branch_section(
     );
     let results: Vec<Result<BranchPoint, BranchError>> = chosen
         .par_iter()
-        .map(|c| branch_point(c, &settings))
+        .map(|c| branch_point(c, &settings, &d.results))
         .collect();
     let _ = write!(
         table,

@@ -53,21 +53,21 @@ pub struct SweepProfile {
     pub thickness_over_radius: f64,
 }
 
-/// The default (quick) profile: a coarse grid that runs in a few minutes on 2 cores. α = 3.5 is left out: with the
-/// current protocol one α = 3.5 point takes minutes at these meshes, or fails (measured: 816 s, then a typed
-/// continuation failure, at 200 target facets).
+/// The default (quick) profile: the paper's thickness and `--full`'s meshes on a grid of three α, two φs and four
+/// v̄ up to 0.999, so that it shows the compact shape's divergence and the switch to petals at φs = 0.08 (Figures 3
+/// and 4). α = 3.5 is left out: its points cost several times those of α ≤ 2.1 (its long outline).
 ///
-/// v̄ stops at 0.995 because a closed mesh of N facets with a flat patch cannot be inflated beyond about
-/// v̄ ≈ 1 − 7.5/N (measured: the 200-target error mesh, ~1.9·10³ facets, sticks at v̄ ≈ 0.996; the 800-target
-/// mesh, ~5·10³ facets, at ≈ 0.9985), and near that limit the mesh, not the physics, sets the energy.
+/// Near v̄ = 1 a closed mesh of N facets with a flat patch reaches its inflation limit, v̄ ≈ 1 − 7.5/N, and there the
+/// mesh, not the physics, sets the energy: the error bars of the compact shapes at v̄ = 0.999 (error meshes of
+/// 4-5·10³ facets) are a large fraction of their energies, which the REPORT says.
 pub const QUICK: SweepProfile = SweepProfile {
     name: "quick",
     alphas: &[1.0, 1.4, 2.1],
     solid_area_fractions: &[0.02, 0.08],
-    reduced_volumes: &[0.985, 0.99, 0.995],
-    facets: 800,
-    coarse_facets: 200,
-    thickness_over_radius: 1e-3,
+    reduced_volumes: &[0.99, 0.995, 0.997, 0.999],
+    facets: 3000,
+    coarse_facets: 1500,
+    thickness_over_radius: 1e-4,
 };
 
 /// The paper's grid (`--full`): seven α, three φs, 11 v̄ from 0.98 to 0.999 denser toward 1 (the paper: 0.98-1.00;
@@ -102,6 +102,8 @@ fn profile_points(profile: &SweepProfile) -> Vec<SweepPoint> {
 pub(super) struct SweepData {
     pub(super) profile: SweepProfile,
     pub(super) rows: Vec<Row>,
+    /// The results file (its continuation states beside it: `morphology::sweep::states_dir`).
+    pub(super) results: std::path::PathBuf,
     missing: usize,
 }
 
@@ -218,6 +220,7 @@ pub(super) fn fig3_sweep(opts: &Options, report: &mut Report) -> Result<SweepDat
     Ok(SweepData {
         profile,
         rows,
+        results,
         missing,
     })
 }
@@ -320,6 +323,18 @@ pub(super) fn find(rows: &[Row], alpha: f64, phi: f64, v: f64) -> Option<&Row> {
         r.point.alpha == alpha && r.point.solid_area_fraction == phi && r.point.reduced_volume == v
     })
 }
+
+/// Whether a point's error mesh is at its inflation limit: a closed mesh of N facets with a flat patch cannot
+/// inflate beyond about v̄ ≈ 1 − 7.5/N (docs/measurements/toward-full-inflation.md), so from v̄ ≥ 1 − 9/N (the
+/// prediction scene's flag) the error mesh's energy is the mesh's, and |E_f − E_c| is no error estimate.
+pub(super) fn error_mesh_at_inflation_limit(r: &Row) -> bool {
+    r.point.reduced_volume >= 1.0 - 9.0 / r.result.coarse_mesh_facets as f64
+}
+
+/// The result of a check that holds on the fine energies but whose error bars come from error meshes at their
+/// inflation limit ([`error_mesh_at_inflation_limit`]): undecided at this resolution, not passed.
+pub(super) const MESH_LIMITED: &str =
+    "MESH-LIMITED (holds on the fine energies; the error bars come from error meshes at their inflation limit)";
 
 pub(super) fn pass(ok: bool) -> &'static str {
     if ok {

@@ -3,7 +3,10 @@
 
 use std::fmt::Write as _;
 
-use super::{alpha_color, curve, find, pass, resolution_note, SweepData};
+use super::{
+    alpha_color, curve, error_mesh_at_inflation_limit, find, pass, resolution_note, SweepData,
+    MESH_LIMITED,
+};
 use crate::{
     engine::Row,
     error::XtaskError,
@@ -280,7 +283,66 @@ fn fig3_trends(d: &SweepData) -> String {
          {ordered}/{compared} pairs ({detail}) | {} |",
         pass(compared > 0 && ordered == compared)
     );
+    s.push_str(&divergence_check(d));
     s
+}
+
+/// The central statement of Figure 3: at the largest φs the compact shape's energy diverges toward v̄ = 1 (its
+/// energy at the top v̄, less its error, is at least ten times its energy at the lowest v̄) while the most petaled
+/// shape's stays finite (less than twice its lowest-v̄ energy, error included). Where the top points' error
+/// meshes are at their inflation limit the check is made on the fine energies alone and reported as
+/// [`MESH_LIMITED`].
+fn divergence_check(d: &SweepData) -> String {
+    let p = &d.profile;
+    let (Some(&phi), Some(&compact), Some(&petaled)) = (
+        p.solid_area_fractions.last(),
+        p.alphas.first(),
+        p.alphas.last(),
+    ) else {
+        return String::new();
+    };
+    let ends = |a: f64| {
+        let c = curve(&d.rows, a, phi);
+        Some((*c.first()?, *c.last()?)).filter(|_| c.len() >= 2)
+    };
+    let (measured, result) = match (ends(compact), ends(petaled)) {
+        (Some((c0, c1)), Some((p0, p1))) => {
+            let e = |r: &Row| r.result.energy_over_8pi_b;
+            let er = |r: &Row| r.result.energy_error_estimate;
+            let holds = |ec: f64, ep: f64| e(c1) - ec >= 10.0 * e(c0) && e(p1) + ep < 2.0 * e(p0);
+            let limited = [c1, p1].iter().any(|r| error_mesh_at_inflation_limit(r));
+            let result = if holds(er(c1), er(p1)) {
+                pass(true)
+            } else if limited && holds(0.0, 0.0) {
+                MESH_LIMITED
+            } else {
+                pass(false)
+            };
+            (
+                format!(
+                    "α = {compact}: E/8πB = {:.3} at v̄ = {} → {:.3} ± {:.2} at v̄ = {}; α = {petaled}: {:.3} → \
+                     {:.3} ± {:.2}; error meshes of {} and {} facets",
+                    e(c0),
+                    c0.point.reduced_volume,
+                    e(c1),
+                    er(c1),
+                    c1.point.reduced_volume,
+                    e(p0),
+                    e(p1),
+                    er(p1),
+                    c1.result.coarse_mesh_facets,
+                    p1.result.coarse_mesh_facets
+                ),
+                result,
+            )
+        }
+        _ => ("an α has fewer than two v̄ points".into(), pass(false)),
+    };
+    format!(
+        "| the compact shape's energy diverges toward v̄ = 1, the petaled one's does not (φs = {phi}) | E(α = {compact}) \
+         at the top v̄, less its error, ≥ 10 × its lowest-v̄ value; E(α = {petaled}) plus its error < 2 × its \
+         lowest-v̄ value | {measured} | {result} |\n"
+    )
 }
 
 #[cfg(test)]

@@ -6,7 +6,10 @@ use std::fmt::Write as _;
 use morphology::{selection::Selection, LineEnergyScale};
 use plotters::style::RGBColor;
 
-use super::{alpha_color, alpha_levels, curve, pass, resolution_note, SweepData};
+use super::{
+    alpha_color, alpha_levels, curve, error_mesh_at_inflation_limit, find, pass, resolution_note,
+    SweepData, MESH_LIMITED,
+};
 use crate::{
     engine::selections,
     error::XtaskError,
@@ -315,6 +318,7 @@ fn fig4_checks(d: &SweepData, sel: &[Selection]) -> String {
          pairs decrease ({decreasing_clear} of them between distinguishable selections) | {} |",
         pass(pairs > 0 && decreasing == 0)
     );
+    s.push_str(&switch_check(d, sel));
     let _ = write!(
         s,
         "\nSelection per (φs, v̄) with B = 25 kT, σ = 1 kT/nm, D = 30 µm (`fig4_preferred_shape.csv`):\n\n\
@@ -338,4 +342,71 @@ fn fig4_checks(d: &SweepData, sel: &[Selection]) -> String {
         );
     }
     s
+}
+
+/// The central statement of Figure 4: at the largest φs the preferred shape switches from the compact one at the
+/// lowest v̄ (distinguishable from the runner-up) to a petaled one (a larger α) at the highest, where the compact
+/// shape's total energy lies above the preferred one's by more than their combined error. (Which petaled α wins
+/// there may be within the error; that the compact one loses is the statement.) Where the error meshes at the
+/// highest v̄ are at their inflation limit, a positive gap without the errors is reported as [`MESH_LIMITED`].
+fn switch_check(d: &SweepData, sel: &[Selection]) -> String {
+    let p = &d.profile;
+    let (Some(&phi), Some(&compact), Some(&v0), Some(&v1)) = (
+        p.solid_area_fractions.last(),
+        p.alphas.first(),
+        p.reduced_volumes.first(),
+        p.reduced_volumes.last(),
+    ) else {
+        return String::new();
+    };
+    let at = |v: f64| {
+        sel.iter()
+            .find(|s| s.solid_area_fraction == phi && s.reduced_volume == v)
+    };
+    let total = |s: &Selection, a: f64| s.totals.iter().find(|t| t.0 == a).map(|t| t.1);
+    let error = |a: f64| find(&d.rows, a, phi, v1).map(|r| r.result.energy_error_estimate);
+    let (measured, result) = match (at(v0), at(v1)) {
+        (Some(lo), Some(hi)) => {
+            let gap = match (
+                total(hi, compact),
+                error(compact),
+                error(hi.preferred_alpha),
+            ) {
+                (Some(t), Some(ec), Some(ep)) if hi.preferred_alpha != compact => {
+                    Some((t - hi.total_energy_over_8pi_b, ec.hypot(ep)))
+                }
+                _ => None,
+            };
+            let measured = format!(
+                "v̄ = {v0}: α = {} ({}); v̄ = {v1}: α = {}{}",
+                lo.preferred_alpha,
+                if lo.distinguishable {
+                    "distinguishable"
+                } else {
+                    "not distinguishable"
+                },
+                hi.preferred_alpha,
+                gap.map_or(String::new(), |(g, e)| format!(
+                    ", the compact shape {g:.1} above it (combined error {e:.1})"
+                ))
+            );
+            let low_ok = lo.preferred_alpha == compact && lo.distinguishable;
+            let limited = [compact, hi.preferred_alpha]
+                .iter()
+                .filter_map(|&a| find(&d.rows, a, phi, v1))
+                .any(error_mesh_at_inflation_limit);
+            let result = match gap {
+                Some((g, e)) if low_ok && g > e => pass(true),
+                Some((g, _)) if low_ok && g > 0.0 && limited => MESH_LIMITED,
+                _ => pass(false),
+            };
+            (measured, result)
+        }
+        _ => ("a selection is missing".into(), pass(false)),
+    };
+    format!(
+        "| at φs = {phi} the crystal switches from compact to petals as v̄ → 1 | α = {compact} preferred at the lowest v̄; \
+         at the highest a larger α, with the compact shape above it by more than the combined error | {measured} | \
+         {result} |\n"
+    )
 }
