@@ -5,6 +5,7 @@
 use mesh::CompositeSpec;
 
 use crate::error::MinimizeError;
+use crate::vesicle::StepMode;
 
 use super::Relaxation;
 
@@ -32,7 +33,9 @@ pub struct CarriedState {
     /// The mirror-symmetric state before a full-space polish ([`super::Polish::mirrored_state`]),
     /// if the state was polished.
     pub mirrored_state: Option<Vec<f64>>,
-    /// Whether the polish was kept and ended in the half-turn subspace.
+    /// Whether the state is a half-turn-symmetric minimum off the mirror space: its polish was
+    /// kept and ended in the half-turn subspace, or it was relaxed in that subspace (a
+    /// continuation of such a state). A continuation from it runs in that subspace.
     pub polished_half_turn: bool,
     /// The Young modulus the state is relaxed at.
     pub young_modulus: f64,
@@ -48,12 +51,74 @@ impl CarriedState {
             spec: r.mesh.spec.clone(),
             state: r.outcome.state.x.clone(),
             mirrored_state: r.polish.as_ref().map(|p| p.mirrored_state.clone()),
-            polished_half_turn: r
-                .polish
-                .as_ref()
-                .is_some_and(|p| p.rejected.is_none() && p.half_turn),
+            polished_half_turn: r.problem.step_mode() == StepMode::NormalFluidHalfTurn
+                || r.polish
+                    .as_ref()
+                    .is_some_and(|p| p.rejected.is_none() && p.half_turn),
             young_modulus: r.young_modulus,
         }
+    }
+
+    /// The secant predictor of a continuation along a parameter (the reduced volume of a sweep):
+    /// this state moved on by `factor` times its change since `earlier`,
+    /// x + factor (x − x_earlier), with factor = (v̄ − v̄₁)/(v̄₁ − v̄₀) for a next point at v̄ after
+    /// this one at v̄₁ and `earlier` at v̄₀. `None` where the two are not states of one branch on
+    /// one mesh (another spec or length, or one off the mirror space and the other not), or the
+    /// factor is not in `(0, 2]`.
+    ///
+    /// Measured (α = 1.4, φs = 0.04, 1500 target facets, t/R = 10⁻⁴): from v̄ = 0.985 to 0.987
+    /// the relaxation from the predicted state takes 40 iterations, from the state itself 150.
+    ///
+    /// ```
+    /// use minimize::CarriedState;
+    /// let spec = mesh::CompositeSpec::new(1.0, 0.08, 200);
+    /// let at = |x: f64| CarriedState { spec: spec.clone(), state: vec![x, 2.0 * x, 1.0], mirrored_state: None,
+    ///                                   polished_half_turn: false, young_modulus: 1e8 };
+    /// let next = at(0.2).extrapolated(&at(0.1), 0.5).unwrap();
+    /// assert!((next.state[0] - 0.25).abs() < 1e-15 && (next.state[1] - 0.5).abs() < 1e-15);
+    /// assert!(at(0.2).extrapolated(&at(0.1), 3.0).is_none());
+    /// ```
+    pub fn extrapolated(&self, earlier: &CarriedState, factor: f64) -> Option<CarriedState> {
+        let compatible = self.spec == earlier.spec
+            && self.state.len() == earlier.state.len()
+            && self.polished_half_turn == earlier.polished_half_turn
+            && self.mirrored_state.is_some() == earlier.mirrored_state.is_some()
+            && factor > 0.0
+            && factor <= 2.0;
+        if !compatible {
+            return None;
+        }
+        let ahead = |x: &[f64], x0: &[f64]| -> Vec<f64> {
+            x.iter()
+                .zip(x0)
+                .map(|(a, b)| a + factor * (a - b))
+                .collect()
+        };
+        let mirrored_state = match (&self.mirrored_state, &earlier.mirrored_state) {
+            (Some(m), Some(m0)) if m.len() == m0.len() => Some(ahead(m, m0)),
+            (None, None) => None,
+            _ => return None,
+        };
+        Some(CarriedState {
+            spec: self.spec.clone(),
+            state: ahead(&self.state, &earlier.state),
+            mirrored_state,
+            polished_half_turn: self.polished_half_turn,
+            young_modulus: self.young_modulus,
+        })
+    }
+
+    /// The number of values [`CarriedState::to_values`] writes for the list starting at `values`
+    /// (its header says), if it holds one.
+    pub fn values_len(values: &[f64]) -> Option<usize> {
+        let [_, n, _, _, has_mirrored, ..] = values else {
+            return None;
+        };
+        let ok = n.fract() == 0.0
+            && *n >= 0.0
+            && *n < 1e12
+            && (*has_mirrored == 0.0 || *has_mirrored == 1.0);
+        ok.then(|| 5 + (*n as usize) * (1 + *has_mirrored as usize))
     }
 
     /// The state as numbers: `[version, n, Y, polished_half_turn, has_mirrored, state (n),

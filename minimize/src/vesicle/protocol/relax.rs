@@ -193,6 +193,36 @@ pub fn relax_composite_carried(
         initial_young_modulus: carried.young_modulus,
         ..protocol.clone()
     };
+    let recoverable = |e: &MinimizeError| {
+        !matches!(
+            e,
+            MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
+        )
+    };
+    // A state off the mirror space on a half-turn-symmetric branch (a kept half-turn polish, or a
+    // relaxation that ran in that space) continues in the half-turn space, which holds the
+    // mirror-symmetric states too: the mirror-reduced run from its symmetric twin would end at the
+    // saddle again and polish it again (measured: α = 1.4, φs = 0.04, 1500 target facets, t/R =
+    // 1e-4, v̄ 0.980 → 0.983 → 0.985: 334 and 427 iterations, 158 and 287 of them polishing).
+    if mirrored && carried.polished_half_turn {
+        let mut state = carry(&carried.state)?;
+        MirrorSymmetry::of_mesh(&mesh)?.symmetrize_half_turn(&mut state);
+        let half_turn = Protocol {
+            step_mode: StepMode::NormalFluidHalfTurn,
+            ..continued.clone()
+        };
+        match relax_mesh(
+            &half_turn,
+            mesh.clone(),
+            Some(&state),
+            None,
+            start,
+            observer,
+        ) {
+            Err(e) if recoverable(&e) => {}
+            result => return result,
+        }
+    }
     match relax_mesh(
         &continued,
         mesh.clone(),
@@ -201,12 +231,7 @@ pub fn relax_composite_carried(
         start,
         observer,
     ) {
-        Err(e)
-            if !matches!(
-                e,
-                MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
-            ) =>
-        {
+        Err(e) if recoverable(&e) => {
             let mut fresh = relax_mesh(protocol, mesh, None, None, start, observer)?;
             fresh.continuation_fallback = Some(Box::new(e));
             Ok(fresh)
