@@ -2,7 +2,8 @@
 //!
 //! A sweep is a list of [`SweepPoint`]s grouped into *chains* of equal (α, φs, facets), each chain ordered along
 //! v̄ so that every point can start from the previous one's relaxed state (continuation). Chains run in parallel
-//! (rayon); the points of one chain run in order.
+//! (rayon); the continuation steps of one chain run in order, and with [`run_checkpointed`] each point's finishing
+//! computation is a parallel task of its own.
 //!
 //! Every finished point is appended to the results file as one CSV record (the `csv` crate: quoted where a field
 //! needs it), written with a single `write` and flushed to disk before the next point starts, so a run that is

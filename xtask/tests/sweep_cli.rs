@@ -80,7 +80,11 @@ fn selection_sweep_example_runs_and_resumes() {
     );
     for row in header.lines().skip(1) {
         let cells: Vec<&str> = row.split(',').collect();
-        assert_eq!(cells[4..9], ["0.01", "0.4", "10000", "200", "1"]);
+        let version = xtask::engine::SWEEP_PROTOCOL_VERSION.to_string();
+        assert_eq!(
+            cells[4..9],
+            ["0.01", "0.4", "10000", "200", version.as_str()]
+        );
     }
     let done = sweep["done"].as_u64().unwrap() as usize;
     assert_eq!(keys(&csv).len(), done);

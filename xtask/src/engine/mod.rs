@@ -5,10 +5,19 @@
 //! Every point (α, φs, v̄, F) is relaxed twice with the composite protocol (SI section 4, step 5): on the mesh of
 //! a coarse target ([`PointSettings::coarse_facets`]) and on the mesh of target `F`. Both results go into one line
 //! of the results file ([`PointResult`]), so a line is either complete (with its error estimate) or absent, and a
-//! killed run loses only the points in flight. The chains of the sweep (equal α, φs, F) run in parallel (rayon, one
-//! point per core); the sparse factorisations inside run sequentially ([`minimize::Par::Seq`]). `relax_composite`
-//! starts every point from its own two-cap embedding at the target v̄, so no state is carried along v̄ (the
-//! sweep's continuation state is `()`).
+//! killed run loses only the points in flight. The sparse factorisations inside run sequentially
+//! ([`minimize::Par::Seq`]); the parallelism is over points.
+//!
+//! # Warm starts and the order of the work
+//! Along a chain (equal α, φs, F; increasing v̄) the coarse relaxation of each point starts from the previous
+//! point's relaxed coarse state on the same mesh, at full stiffness ([`coarse_state`]); the first point of a chain
+//! starts from the protocol's two-cap embedding. The fine relaxation starts from the point's own coarse state,
+//! carried onto the fine mesh ([`finish_point`], mesh continuation), so the two levels of the error estimate are
+//! one branch. A warm start that fails runs the protocol from its own start, and the row says so
+//! (`coarse_start`, `fine_start`: [`Start`]). The coarse states are the sweep's continuation states
+//! (`morphology::sweep::run_checkpointed`): the chains' coarse steps run in order and are written beside the
+//! results file ([`CoarseState`]), and every fine relaxation runs as its own parallel task, so a resumed sweep
+//! continues from the same states as an uninterrupted one and the cores stay busy until the last point.
 //!
 //! # Discretisation error (the Figure 3 error bars)
 //! With edge length h ∝ N^{-1/2} (N facets) and a discretisation error of order p in h,

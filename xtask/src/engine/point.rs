@@ -161,16 +161,22 @@ fn multiplier(r: &Relaxation, k: usize) -> Result<f64, PointError> {
 }
 
 /// The coarse relaxation of a sweep point (the error-estimate mesh, [`PointSettings::coarse_facets`]): from the
-/// coarse state `warm` of the previous point of its chain (same mesh, neighbouring v̄, full stiffness) if given,
-/// else from the protocol's two-cap start.
+/// coarse state `warm` of the previous point of its chain (same mesh, neighbouring v̄, full stiffness; moved on by
+/// the secant predictor where `warm` was itself continued from its predecessor, [`CoarseState::start_for`]) if
+/// given, else from the protocol's two-cap start.
 pub fn coarse_state(
     p: &SweepPoint,
     s: &PointSettings,
     warm: Option<&CoarseState>,
 ) -> Result<CoarseState, PointError> {
     let protocol = point_protocol(p, s.coarse_facets, s)?;
-    let (r, start) = relax_from(&protocol, s.coarse_facets, warm.map(|w| &w.carried))?;
+    let from = warm.map(|w| w.start_for(p.reduced_volume));
+    let (r, start) = relax_from(&protocol, s.coarse_facets, from.as_ref())?;
     Ok(CoarseState {
+        reduced_volume: p.reduced_volume,
+        previous: warm
+            .filter(|_| start == Start::Carried)
+            .map(|w| (w.reduced_volume, w.carried.clone())),
         coarse_facets: s.coarse_facets,
         energy_over_8pi_b: r.report.energy_over_8pi_b,
         fluid_area_multiplier: multiplier(&r, 1)?,

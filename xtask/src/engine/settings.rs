@@ -7,8 +7,9 @@ use super::point::PointSettings;
 /// Version of the per-point computation ([`super::coarse_state`] and [`super::finish_point`]: two resolutions,
 /// the outline scaling of the coarse mesh, the warm starts along the chain and from the coarse to the fine mesh,
 /// the error estimate). Raise it when that code changes its values; the protocol's own defaults are covered by
-/// [`protocol_fingerprint`]. Version 1 started every relaxation cold.
-pub const SWEEP_PROTOCOL_VERSION: f64 = 2.0;
+/// [`protocol_fingerprint`]. Version 1 started every relaxation cold; version 2 had no secant predictor and
+/// no half-turn continuation.
+pub const SWEEP_PROTOCOL_VERSION: f64 = 3.0;
 
 /// A 48-bit FNV-1a hash (exact as an `f64`) of the relaxation protocol's every default (stages, tolerances,
 /// Hessian choice, mesh defaults) at the given t/R and ν, so that a change of a default changes the rows' identity.
