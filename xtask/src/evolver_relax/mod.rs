@@ -51,6 +51,12 @@
 //!    ([`minimize::StepMode::NormalFluidSolidGauge`], the mode of the protocol's full-space polish:
 //!    Evolver's state has no mirror symmetry to 10⁻⁹).
 //!
+//! A point with a point of lower v̄ at equal α, φs, t/R and mesh earlier in the run is also
+//! relaxed *warm*, as a sweep over v̄ runs ours: [`minimize::relax_composite_carried`] from that
+//! point's converged state ([`run_ours_warm`]), timed as the cold run. Its columns (iterations,
+//! CPU time, E/8πB, Evolver's cold CPU time over ours warm) sit beside the cold ones; in the
+//! `paper` set every v̄ = 0.995 point starts from the v̄ = 0.985 point of its α and φs.
+//!
 //! Both go to `DIR/minimizer_cross_start.{md,csv}`; Evolver's files of step 1 are in
 //! `DIR/minimizer_vs_evolver/<point>/from_ours/`.
 
@@ -73,6 +79,6 @@ pub use cross::{
 pub use parse::{parse_output, EvolverRun, EvolverStatus};
 pub use points::{points, timing_point, Point, PointSet, SharedStart};
 pub use process::run_evolver;
-pub use runs::{compare_on, compare_point, run_ours, OursRun, Row};
+pub use runs::{compare_on, compare_point, run_ours, run_ours_warm, OursRun, Row, WarmRun};
 pub use scripts::{cross_start_script, evolver_script, EvolverProtocol};
 pub use tables::{cross_to_csv, cross_to_markdown, to_csv, to_markdown};

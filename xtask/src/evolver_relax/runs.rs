@@ -37,24 +37,81 @@ pub struct OursRun {
     pub cpu_seconds: Option<f64>,
     /// Final vertex positions (flat, 3 per vertex) of the converged state.
     pub positions: Option<Vec<f64>>,
+    /// The converged state to continue from (a warm start of the next v̄ on the same mesh).
+    pub carried: Option<minimize::CarriedState>,
 }
 
 /// Runs [`minimize::relax_composite`] on `p` and checks that it minimised the mesh of `shared`.
 pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
-    let protocol = minimize::Protocol::new(
+    let protocol = protocol_of(p);
+    measure_ours(shared, "ours", |observer| {
+        minimize::relax_composite(&protocol, observer)
+    })
+    .0
+}
+
+/// Our run of `p` warm from the converged state `carried` of the point at v̄ =
+/// `from_reduced_volume` on the same mesh ([`minimize::relax_composite_carried`]: the
+/// coordinates taken as they are, the volume stage moving v̄ at the neighbour's Young modulus),
+/// measured as [`run_ours`] measures the cold run.
+pub fn run_ours_warm(
+    p: &Point,
+    shared: &SharedStart,
+    from_reduced_volume: f64,
+    carried: &minimize::CarriedState,
+) -> WarmRun {
+    let protocol = protocol_of(p);
+    let (mut run, fallback) = measure_ours(shared, "warm", |observer| {
+        minimize::relax_composite_carried(&protocol, carried, observer)
+    });
+    run.carried = None;
+    WarmRun {
+        from_reduced_volume,
+        run,
+        fallback,
+    }
+}
+
+/// Our warm run of a point from its neighbour's converged state ([`run_ours_warm`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarmRun {
+    /// v̄ of the neighbour (same α, φs, t/R and mesh) whose converged state is the start.
+    pub from_reduced_volume: f64,
+    /// The run (its `carried` dropped).
+    pub run: OursRun,
+    /// Why the run left the carried state and relaxed from the two-cap start instead
+    /// ([`minimize::Relaxation::continuation_fallback`]); `None` when it did not.
+    pub fallback: Option<String>,
+}
+
+/// The protocol of `p` (its mesh spec, t/R, ν = 0.4 and v̄).
+fn protocol_of(p: &Point) -> minimize::Protocol {
+    minimize::Protocol::new(
         p.spec(),
         p.thickness_over_radius,
         elastic::DEFAULT_POISSON,
         p.reduced_volume,
-    );
+    )
+}
+
+/// Runs `relax` with an observer echoing its stages (prefixed `label`), measures its wall and CPU
+/// time (user + system of this process around the call) and checks that it minimised the mesh of
+/// `shared`; returns the run and its continuation fallback, if any.
+fn measure_ours(
+    shared: &SharedStart,
+    label: &str,
+    relax: impl FnOnce(
+        &mut dyn FnMut(minimize::Progress),
+    ) -> Result<minimize::Relaxation, minimize::MinimizeError>,
+) -> (OursRun, Option<String>) {
     let t0 = Instant::now();
     let cpu0 = elastic::evolver::process_cpu_seconds(std::process::id());
     let mut stage_iterations = 0;
-    let result = minimize::relax_composite(&protocol, &mut |progress| {
+    let result = relax(&mut |progress| {
         if let minimize::Progress::Stage(s) = progress {
             stage_iterations += s.iterations;
             eprintln!(
-                "    ours stage {:?}: {}, {} iterations, {:.1} s, E/8πB = {:.9}",
+                "    {label} stage {:?}: {}, {} iterations, {:.1} s, E/8πB = {:.9}",
                 s.stage,
                 if s.converged { "converged" } else { "failed" },
                 s.iterations,
@@ -72,7 +129,7 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
             let same = r.mesh.surface.triangles() == shared.mesh.surface.triangles()
                 && r.mesh.reference_positions == shared.mesh.reference_positions;
             let s = &r.outcome.state;
-            OursRun {
+            let run = OursRun {
                 error: (!same).then(|| "minimised a different mesh than Evolver's".to_string()),
                 energy_over_8pi_b: finite(r.report.energy_over_8pi_b),
                 step: finite(s.step),
@@ -84,11 +141,13 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 seconds: r.seconds,
                 cpu_seconds,
                 positions: Some(s.x.clone()),
-            }
+                carried: same.then(|| minimize::CarriedState::of(&r)),
+            };
+            (run, r.continuation_fallback.map(|e| e.to_string()))
         }
         Err(e) => {
             let last = e.last_state();
-            OursRun {
+            let run = OursRun {
                 error: Some(e.to_string()),
                 energy_over_8pi_b: None,
                 step: last.and_then(|s| finite(s.step)),
@@ -100,7 +159,9 @@ pub fn run_ours(p: &Point, shared: &SharedStart) -> OursRun {
                 seconds,
                 cpu_seconds,
                 positions: None,
-            }
+                carried: None,
+            };
+            (run, None)
         }
     }
 }
@@ -118,6 +179,9 @@ pub struct Row {
     pub ours: OursRun,
     /// Surface Evolver.
     pub evolver: EvolverRun,
+    /// Ours warm from the converged state of the point of the next lower v̄ at equal α, φs, t/R
+    /// and mesh (`None` where the run has no such point, or its run did not converge).
+    pub warm: Option<WarmRun>,
 }
 
 impl Row {
@@ -127,6 +191,35 @@ impl Row {
             (Some(a), Some(b)) if b != 0.0 => finite((a - b) / b.abs()),
             _ => None,
         }
+    }
+
+    /// Evolver's CPU time over our cold run's (ours converged).
+    pub fn cpu_ratio(&self) -> Option<f64> {
+        ratio(&self.ours, self.evolver.cpu_seconds)
+    }
+
+    /// Evolver's CPU time (cold, two-cap start) over our warm run's (warm converged).
+    pub fn warm_cpu_ratio(&self) -> Option<f64> {
+        ratio(&self.warm.as_ref()?.run, self.evolver.cpu_seconds)
+    }
+
+    /// (warm − cold) / |cold| of our E/8πB, when both converged.
+    pub fn warm_rel_diff(&self) -> Option<f64> {
+        let warm = self.warm.as_ref()?.run.energy_over_8pi_b?;
+        let cold = self.ours.energy_over_8pi_b?;
+        (cold != 0.0).then(|| finite((warm - cold) / cold.abs()))?
+    }
+}
+
+/// `evolver_cpu` over the CPU time of `ours`, when ours converged.
+fn ratio(ours: &OursRun, evolver_cpu: Option<f64>) -> Option<f64> {
+    match (
+        ours.error.is_none() && ours.energy_over_8pi_b.is_some(),
+        evolver_cpu,
+        ours.cpu_seconds,
+    ) {
+        (true, Some(e), Some(o)) if o > 0.0 => finite(e / o),
+        _ => None,
     }
 }
 
@@ -229,5 +322,6 @@ pub fn compare_on(
         vertices: shared.mesh.surface.n_vertices(),
         ours,
         evolver,
+        warm: None,
     })
 }

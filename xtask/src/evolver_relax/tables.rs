@@ -36,15 +36,17 @@ ours_status,ours_energy_over_8pi_b,ours_step,ours_constraint_residual,ours_lowes
 ours_solid_gaussian_curvature,ours_strain_over_8pi_b,ours_iterations,ours_seconds,ours_cpu_seconds,\
 evolver_status,evolver_energy_over_8pi_b,evolver_step,evolver_scale,evolver_newton_total,\
 evolver_newton_final,evolver_seconds,evolver_cpu_seconds,evolver_met_step,evolver_constraint_residual,\
-evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_minus_evolver\n",
+evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_minus_evolver,\
+cpu_time_ratio,warm_from_reduced_volume,warm_status,warm_fallback,warm_energy_over_8pi_b,warm_step,\
+warm_iterations,warm_seconds,warm_cpu_seconds,warm_rel_diff_vs_cold,warm_cpu_time_ratio\n",
     );
     for r in rows {
         let p = &r.point;
         let o = &r.ours;
         let e = &r.evolver;
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
             p.alpha,
             p.phi_s,
             p.reduced_volume,
@@ -77,7 +79,25 @@ evolver_warnings,evolver_energy_check,evolver_strain_over_8pi_b,rel_diff_ours_mi
             cell(e.energy_check),
             cell(e.strain_over_8pi_b),
             cell(r.rel_diff()),
+            cell(r.cpu_ratio()),
         );
+        let _ = match &r.warm {
+            Some(w) => writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{}",
+                w.from_reduced_volume,
+                quoted(w.run.error.as_deref().unwrap_or("converged")),
+                quoted(w.fallback.as_deref().unwrap_or("")),
+                cell(w.run.energy_over_8pi_b),
+                cell(w.run.step),
+                w.run.iterations,
+                w.run.seconds,
+                cell(w.run.cpu_seconds),
+                cell(r.warm_rel_diff()),
+                cell(r.warm_cpu_ratio()),
+            ),
+            None => writeln!(s, ",\"no neighbour\",,,,,,,,"),
+        };
     }
     s
 }
@@ -89,7 +109,38 @@ pub fn to_markdown(rows: &[Row], protocol: &EvolverProtocol, set: PointSet) -> S
     comparison_table(&mut s, rows);
     energy_split_table(&mut s, rows);
     same_function_summary(&mut s, rows);
+    ratio_summary(&mut s, rows);
     s
+}
+
+/// The median and range of `v` (`None` when empty).
+pub(super) fn median_range(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = match n {
+        0 => return None,
+        _ if n % 2 == 1 => v[n / 2],
+        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    };
+    Some((median, v[0], v[n - 1]))
+}
+
+/// The same-start and warm-start CPU time ratios over the rows that have them.
+fn ratio_summary(s: &mut String, rows: &[Row]) {
+    let summary = |v: Vec<f64>| {
+        let n = v.len();
+        median_range(v).map_or_else(
+            || "no row has both CPU times".to_string(),
+            |(m, lo, hi)| format!("median {m:.1}, range {lo:.1}–{hi:.1} over {n} rows"),
+        )
+    };
+    let _ = writeln!(
+        s,
+        "\nCPU time ratio, Evolver / ours from the same two-cap start: {}. Evolver's (same, cold) CPU time \
+/ ours warm from the converged state of the neighbour at lower v̄ (same α, φs, t/R, mesh): {}.",
+        summary(rows.iter().filter_map(Row::cpu_ratio).collect()),
+        summary(rows.iter().filter_map(Row::warm_cpu_ratio).collect()),
+    );
 }
 
 /// The legend of [`to_markdown`]: the physics, both protocols and the columns.
@@ -104,7 +155,11 @@ step (max vertex displacement / `last_hessian_scale`) < {:e}; budget {} s of CPU
 \"step\" is the infinity norm of the last full Newton step; \"resid.\" the largest relative residual of \
 A_solid, A_fluid, V; ΔE = (ours − Evolver)/Evolver of E/8πB. The first row (†) is the side-by-side timing \
 on one ≈2.5·10³-facet mesh at Y = 10⁸. The time ratio is Evolver's CPU time (its `clock`) over \
-ours (user + system time of all our threads), so that other jobs on the machine do not change it.\n",
+ours (user + system time of all our threads), so that other jobs on the machine do not change it. \
+The warm columns: ours relaxed from the converged state of the point of the next lower v̄ at equal α, φs, t/R \
+and mesh (`minimize::relax_composite_carried`, timed the same way; \"from the two-cap start\" when it fell back \
+to the cold protocol), its ΔE against our cold run, and Evolver's cold CPU time over ours warm; \"–\" where \
+the run has no such converged neighbour.\n",
         set.name(),
         protocol.initial_young_modulus,
         protocol.young_factor,
@@ -122,11 +177,12 @@ fn comparison_table(s: &mut String, rows: &[Row]) {
         s,
         "| α | φs | v̄ | t/R | facets | ours E/8πB | ours step | ours resid. | ours λ_min | ours its | ours s \
 | ours CPU s | Evolver E/8πB | Evolver step | Evolver scale | Evolver Newton | Evolver s | Evolver CPU s | Evolver < 10⁻⁹ \
-| Evolver resid. | ΔE | CPU time ratio |"
+| Evolver resid. | ΔE | CPU time ratio | warm from v̄ | warm its | warm CPU s | warm E/8πB | warm ΔE vs cold \
+| warm ratio |"
     );
     let _ = writeln!(
         s,
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for r in rows {
         let p = &r.point;
@@ -152,7 +208,7 @@ fn comparison_table(s: &mut String, rows: &[Row]) {
             _ => "—".into(),
         };
         let cpu = |c: Option<f64>| c.map_or_else(|| "—".into(), |c| format!("{c:.1}"));
-        let _ = writeln!(
+        let _ = write!(
             s,
             "| {}{} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
             p.alpha,
@@ -179,7 +235,36 @@ fn comparison_table(s: &mut String, rows: &[Row]) {
             r.rel_diff().map_or_else(|| "—".into(), |v| format!("{v:+.2e}")),
             ratio,
         );
+        warm_cells(s, r);
     }
+}
+
+/// The warm columns of one line of the comparison table (`–` without a neighbour).
+fn warm_cells(s: &mut String, r: &Row) {
+    let Some(w) = &r.warm else {
+        s.push_str(" – | – | – | – | – | – |\n");
+        return;
+    };
+    let o = &w.run;
+    let energy = match (&o.error, o.energy_over_8pi_b) {
+        (None, Some(v)) if w.fallback.is_some() => format!("{v:.8} (from the two-cap start)"),
+        (None, Some(v)) => format!("{v:.8}"),
+        (Some(err), _) => format!("failed: {err}"),
+        (None, None) => "—".into(),
+    };
+    let _ = writeln!(
+        s,
+        " {} | {} | {} | {} | {} | {} |",
+        w.from_reduced_volume,
+        o.iterations,
+        o.cpu_seconds
+            .map_or_else(|| "—".into(), |c| format!("{c:.1}")),
+        energy,
+        r.warm_rel_diff()
+            .map_or_else(|| "—".into(), |v| format!("{v:+.2e}")),
+        r.warm_cpu_ratio()
+            .map_or_else(|| "—".into(), |v| format!("{v:.1}")),
+    );
 }
 
 /// Where the energy goes: strain of both final states and our solid's Gaussian curvature.

@@ -3,7 +3,9 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
+use super::cli::{neighbour, Run};
 use super::cross::{cross_status, verdict};
+use super::tables::median_range;
 use super::*;
 
 /// The paper's ramp (SI section 4 step 5): 10⁴ to 10⁸ by √10 is nine stages, ending exactly at Y.
@@ -171,6 +173,7 @@ fn cross_table_of_failed_runs_has_no_nan() {
         seconds: 30.0,
         cpu_seconds: None,
         positions: None,
+        carried: None,
     };
     let mut from_ours = EvolverRun::failed(EvolverStatus::Timeout(300.0));
     from_ours.start_energy_over_8pi_b = Some(1.03 * (1.0 + 1e-13));
@@ -182,6 +185,7 @@ fn cross_table_of_failed_runs_has_no_nan() {
                 vertices: 4010,
                 ours: ours.clone(),
                 evolver: EvolverRun::failed(EvolverStatus::BlewUp("x".into())),
+                warm: None,
             },
             evolver_from_ours: Some(from_ours),
             ours_from_evolver: Some(OursFromEvolver {
@@ -206,6 +210,7 @@ fn cross_table_of_failed_runs_has_no_nan() {
                     ..ours
                 },
                 evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
+                warm: None,
             },
             evolver_from_ours: None,
             ours_from_evolver: None,
@@ -269,8 +274,10 @@ fn csv_has_no_nan_for_a_failed_run() {
             seconds: 1.0,
             cpu_seconds: Some(0.9),
             positions: None,
+            carried: None,
         },
         evolver: EvolverRun::failed(EvolverStatus::Timeout(300.0)),
+        warm: None,
     }];
     let csv = to_csv(&rows);
     assert!(!csv.to_lowercase().contains("nan"), "{csv}");
@@ -327,4 +334,245 @@ fn captured_smoke_log_is_a_budget_run_without_a_step() {
     let x = r.positions.unwrap();
     assert_eq!(x.len(), 9);
     assert_eq!(x[3], num("1.37366665054596854e-01"));
+}
+
+/// A carried state of `p`'s mesh spec (placeholder coordinates: only its identity matters here).
+fn carried_of(p: &Point) -> minimize::CarriedState {
+    minimize::CarriedState {
+        spec: p.spec(),
+        state: vec![p.reduced_volume],
+        mirrored_state: None,
+        polished_half_turn: false,
+        young_modulus: 1e8,
+    }
+}
+
+/// In the paper set every v̄ = 0.995 point starts warm from the v̄ = 0.985 point of its α and φs,
+/// and no other point has a neighbour (the timing row's mesh differs from the grid's).
+#[test]
+fn paper_points_pair_each_upper_volume_with_its_lower_neighbour() {
+    let pts = points(PointSet::Paper);
+    let mut done = Vec::new();
+    let mut paired = 0;
+    for p in &pts {
+        match neighbour(&done, p) {
+            Some((q, c)) => {
+                assert_eq!(p.reduced_volume, 0.995, "{p:?}");
+                assert_eq!(
+                    (q.alpha, q.phi_s, q.reduced_volume),
+                    (p.alpha, p.phi_s, 0.985)
+                );
+                assert_eq!(q.spec(), p.spec());
+                assert_eq!(c.state, vec![0.985]);
+                paired += 1;
+            }
+            None => assert!(p.reduced_volume == 0.985, "{p:?}"),
+        }
+        done.push((*p, carried_of(p)));
+    }
+    assert_eq!(paired, 8);
+    // The nearest lower v̄ is chosen; a higher v̄, another mesh or another t/R is no neighbour.
+    let base = points(PointSet::Smoke)[0];
+    let at = |v: f64| Point {
+        reduced_volume: v,
+        ..base
+    };
+    let done: Vec<_> = [0.98, 0.99, 0.999]
+        .iter()
+        .map(|&v| (at(v), carried_of(&at(v))))
+        .collect();
+    assert_eq!(neighbour(&done, &at(0.995)).unwrap().0.reduced_volume, 0.99);
+    assert!(neighbour(&done, &at(0.97)).is_none());
+    let other_mesh = Point {
+        target_facets: 301,
+        ..at(0.995)
+    };
+    let other_t = Point {
+        thickness_over_radius: 1e-4,
+        ..at(0.995)
+    };
+    assert!(neighbour(&done, &other_mesh).is_none() && neighbour(&done, &other_t).is_none());
+}
+
+#[test]
+fn median_and_range_of_odd_even_and_empty_lists() {
+    assert_eq!(median_range(vec![3.0, 1.0, 2.0]), Some((2.0, 1.0, 3.0)));
+    assert_eq!(
+        median_range(vec![4.0, 1.0, 2.0, 10.0]),
+        Some((3.0, 1.0, 10.0))
+    );
+    assert_eq!(median_range(Vec::new()), None);
+}
+
+/// A row with a warm run and one without: the warm columns are filled or `–`, every line of the
+/// tables has the header's number of cells, and the ratios are Evolver's CPU time over ours.
+#[test]
+fn warm_columns_are_filled_where_a_neighbour_ran() {
+    let ours = OursRun {
+        error: None,
+        energy_over_8pi_b: Some(1.02),
+        step: Some(1e-12),
+        constraint_residual: Some(1e-13),
+        lowest_eigenvalue: Some(1e-3),
+        solid_gaussian_curvature: Some(0.1),
+        strain_over_8pi_b: Some(1e-4),
+        iterations: 300,
+        seconds: 5.0,
+        cpu_seconds: Some(4.0),
+        positions: None,
+        carried: None,
+    };
+    let mut evolver = EvolverRun::failed(EvolverStatus::Budget);
+    evolver.energy_over_8pi_b = Some(1.05);
+    evolver.cpu_seconds = Some(80.0);
+    let cold = Row {
+        point: points(PointSet::Paper)[1],
+        facets: 7728,
+        vertices: 3866,
+        ours: ours.clone(),
+        evolver: evolver.clone(),
+        warm: None,
+    };
+    let warm = Row {
+        point: points(PointSet::Paper)[9],
+        warm: Some(WarmRun {
+            from_reduced_volume: 0.985,
+            run: OursRun {
+                energy_over_8pi_b: Some(1.02 * (1.0 + 1e-10)),
+                iterations: 40,
+                cpu_seconds: Some(1.0),
+                ..ours
+            },
+            fallback: None,
+        }),
+        ..cold.clone()
+    };
+    assert_eq!(
+        (cold.cpu_ratio(), cold.warm_cpu_ratio()),
+        (Some(20.0), None)
+    );
+    assert_eq!(warm.warm_cpu_ratio(), Some(80.0));
+    assert!((warm.warm_rel_diff().unwrap() - 1e-10).abs() < 1e-15);
+    let rows = [cold, warm];
+    let md = to_markdown(&rows, &EvolverProtocol::default(), PointSet::Paper);
+    let table: Vec<&str> = md
+        .lines()
+        .filter(|l| l.starts_with("| α | φs | v̄ | t/R | facets") || l.starts_with("| 1 "))
+        .collect();
+    assert_eq!(table.len(), 3, "{md}");
+    let cols = table[0].matches('|').count();
+    assert!(table.iter().all(|l| l.matches('|').count() == cols), "{md}");
+    assert!(
+        table[1].ends_with(" – | – | – | – | – | – |"),
+        "{}",
+        table[1]
+    );
+    assert!(
+        table[2].ends_with(" 0.985 | 40 | 1.0 | 1.02000000 | +1.00e-10 | 80.0 |"),
+        "{}",
+        table[2]
+    );
+    assert!(
+        md.contains("same two-cap start: median 20.0, range 20.0–20.0 over 2 rows"),
+        "{md}"
+    );
+    assert!(
+        md.contains("lower v̄ (same α, φs, t/R, mesh): median 80.0, range 80.0–80.0 over 1 rows"),
+        "{md}"
+    );
+    let csv = to_csv(&rows);
+    let lines: Vec<&str> = csv.lines().collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for l in &lines[1..] {
+        assert_eq!(split_csv(l).len(), header.len(), "{l}");
+    }
+    let cells = split_csv(lines[2]);
+    assert_eq!(cells[col("warm_iterations")], "40");
+    assert_eq!(cells[col("warm_cpu_time_ratio")], "80");
+    assert_eq!(cells[col("cpu_time_ratio")], "20");
+    assert_eq!(split_csv(lines[1])[col("warm_status")], "no neighbour");
+}
+
+/// Splits a CSV line at the commas outside double quotes (quotes removed).
+fn split_csv(line: &str) -> Vec<String> {
+    let mut cells = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(String::new()),
+            c => cells.last_mut().unwrap().push(c),
+        }
+    }
+    cells
+}
+
+/// The smoke point and the same point at v̄ = 0.995 with Surface Evolver (skipped without it):
+/// the second is also relaxed warm from the first's converged state, to the same minimum as its
+/// cold run. Both runs converge on the same mesh and targets to a 10⁻⁹ Newton step, where the
+/// energy is within far less than 10⁻⁹ (relative) of the minimum it is at, so reaching the same
+/// minimum means agreeing to [`SAME_MINIMUM`] = 10⁻⁶, the comparison's own same-minimum
+/// criterion; distinct minima of one mesh were measured 1.7·10⁻⁴ apart (paper set, α = 2.1).
+#[test]
+fn warm_start_reaches_the_cold_minimum_with_evolver() {
+    let Some(exe) = elastic::evolver::evolver_executable() else {
+        eprintln!(
+            "skipped: Surface Evolver (`evolver-nox-d` on PATH or $EVOLVER) is not installed"
+        );
+        return;
+    };
+    let smoke = points(PointSet::Smoke)[0];
+    let pts = [
+        smoke,
+        Point {
+            reduced_volume: 0.995,
+            ..smoke
+        },
+    ];
+    let protocol = EvolverProtocol {
+        final_newton: 30,
+        timeout: std::time::Duration::from_secs(60),
+        ..EvolverProtocol::default()
+    };
+    let run = Run {
+        exe: &exe,
+        protocol: &protocol,
+        set: PointSet::Smoke,
+        cross_start: false,
+    };
+    let dir = std::env::temp_dir().join(format!("xtask-warm-start-{}", std::process::id()));
+    let md = run.points(&dir, &pts).unwrap();
+    let csv = std::fs::read_to_string(dir.join("minimizer_vs_evolver.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let first = split_csv(lines[1]);
+    let second = split_csv(lines[2]);
+    assert_eq!(first[col("warm_status")], "no neighbour", "{csv}");
+    assert_eq!(second[col("warm_status")], "converged", "{csv}");
+    assert_eq!(second[col("warm_fallback")], "", "{csv}");
+    assert_eq!(second[col("warm_from_reduced_volume")], "0.985");
+    let num = |cells: &[String], name: &str| -> f64 {
+        cells[col(name)]
+            .parse()
+            .unwrap_or_else(|_| panic!("`{name}` = `{}` in {csv}", cells[col(name)]))
+    };
+    let cold = num(&second, "ours_energy_over_8pi_b");
+    let warm = num(&second, "warm_energy_over_8pi_b");
+    assert!(
+        ((warm - cold) / cold).abs() <= SAME_MINIMUM,
+        "warm {warm}, cold {cold}"
+    );
+    assert_eq!(num(&second, "warm_rel_diff_vs_cold"), (warm - cold) / cold);
+    assert!(num(&second, "warm_step") < 1e-9 && num(&second, "warm_iterations") >= 1.0);
+    let ratio = num(&second, "warm_cpu_time_ratio");
+    let expected = num(&second, "evolver_cpu_seconds") / num(&second, "warm_cpu_seconds");
+    assert!(
+        (ratio - expected).abs() <= 1e-12 * expected,
+        "{ratio} {expected}"
+    );
+    assert!(md.contains(" – | – | – | – | – | – |"), "{md}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
