@@ -129,7 +129,7 @@ struct MinimizerArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Point set.
-    #[arg(long, value_parser = ["quick", "paper", "smoke", "converged"])]
+    #[arg(long, value_parser = ["quick", "paper", "smoke", "converged", "pairs"])]
     points: Option<String>,
     /// Restart each program from the other's final state.
     #[arg(long)]

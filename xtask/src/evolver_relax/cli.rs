@@ -169,7 +169,7 @@ pub struct Options {
 }
 
 impl Options {
-    /// Parses `[--out DIR] [--points quick|paper|smoke|converged] [--cross-start]`.
+    /// Parses `[--out DIR] [--points quick|paper|smoke|converged|pairs] [--cross-start]`.
     pub fn parse(args: &[String]) -> Result<Self, XtaskError> {
         let mut o = Self {
             out: PathBuf::from("figures"),
@@ -189,7 +189,7 @@ impl Options {
                 other => {
                     return Err(XtaskError::Usage(format!(
                         "unknown option `{other}` for `compare-minimizer`: expected `--out DIR`, \
-`--points quick|paper|smoke|converged` or `--cross-start`"
+`--points quick|paper|smoke|converged|pairs` or `--cross-start`"
                     )))
                 }
             }

@@ -55,7 +55,8 @@
 //! relaxed *warm*, as a sweep over v̄ runs ours: [`minimize::relax_composite_carried`] from that
 //! point's converged state ([`run_ours_warm`]), timed as the cold run. Its columns (iterations,
 //! CPU time, E/8πB, Evolver's cold CPU time over ours warm) sit beside the cold ones; in the
-//! `paper` set every v̄ = 0.995 point starts from the v̄ = 0.985 point of its α and φs.
+//! `paper` set every v̄ = 0.995 point starts from the v̄ = 0.985 point of its α and φs; `pairs` runs
+//! the same grid with each such pair consecutive, so that a run cut short has whole pairs.
 //!
 //! Both go to `DIR/minimizer_cross_start.{md,csv}`; Evolver's files of step 1 are in
 //! `DIR/minimizer_vs_evolver/<point>/from_ours/`.

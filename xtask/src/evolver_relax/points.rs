@@ -23,6 +23,10 @@ pub enum PointSet {
     /// (2.1, 0.08, 0.985), (2.1, 0.02, 0.995) (final steps 2.1·10⁻¹⁰, 6.3·10⁻¹⁰, 3.0·10⁻⁹,
     /// 4.9·10⁻¹⁰); no timing row. The set of `--cross-start`.
     Converged,
+    /// The grid of `Paper` without the timing row, each v̄ = 0.985 point followed by the v̄ = 0.995
+    /// point of its α and φs (the cheaper α first), so that a run cut short has whole warm-start
+    /// pairs.
+    Pairs,
 }
 
 impl PointSet {
@@ -33,8 +37,10 @@ impl PointSet {
             "paper" => Ok(Self::Paper),
             "smoke" => Ok(Self::Smoke),
             "converged" => Ok(Self::Converged),
+            "pairs" => Ok(Self::Pairs),
             other => Err(XtaskError::Usage(format!(
-                "`--points` = `{other}` is invalid: expected `quick`, `paper`, `smoke` or `converged`"
+                "`--points` = `{other}` is invalid: expected `quick`, `paper`, `smoke`, `converged` or \
+`pairs`"
             ))),
         }
     }
@@ -46,6 +52,7 @@ impl PointSet {
             Self::Paper => "paper",
             Self::Smoke => "smoke",
             Self::Converged => "converged",
+            Self::Pairs => "pairs",
         }
     }
 }
@@ -109,7 +116,7 @@ pub fn timing_point() -> Point {
     }
 }
 
-/// The points of `set`, the timing row first (except for `Smoke` and `Converged`).
+/// The points of `set`, the timing row first (except for `Smoke`, `Converged` and `Pairs`).
 pub fn points(set: PointSet) -> Vec<Point> {
     let grid = |alphas: &[f64], phis: &[f64], vs: &[f64], t: f64, target: usize| {
         // v̄ outermost and α innermost, so that an interrupted run has every α of Figure 3 first.
@@ -153,6 +160,11 @@ pub fn points(set: PointSet) -> Vec<Point> {
         .iter()
         .flat_map(|&(a, phi, v)| grid(&[a], &[phi], &[v], 1e-4, 2500))
         .collect(),
+        PointSet::Pairs => [1.0, 1.4, 2.1, 3.5]
+            .iter()
+            .flat_map(|&a| [0.02, 0.08].map(|phi| (a, phi)))
+            .flat_map(|(a, phi)| grid(&[a], &[phi], &[0.985, 0.995], 1e-4, 2500))
+            .collect(),
         PointSet::Smoke => vec![Point {
             thickness_over_radius: 1e-3,
             target_facets: 300,
