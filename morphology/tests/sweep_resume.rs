@@ -1,11 +1,13 @@
 //! A sweep killed with SIGKILL in the middle and restarted finishes with every point present exactly once; the
 //! results and failures files, their locks, shards and settings columns.
 
+mod common;
+
 use std::{
     collections::HashMap,
     path::{Path, PathBuf},
     process::Command,
-    time::{Duration, Instant},
+    time::Duration,
 };
 
 use morphology::sweep::{grid, merge, run, Continuation, SweepOptions, SweepPoint};
@@ -77,22 +79,7 @@ fn sigkill_mid_sweep_then_restart_gives_each_point_once() {
     }
     let dir = temp_dir("kill");
     let file = dir.join("sweep.csv");
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", TEST_NAME, "--test-threads", "1"])
-        .env("MORPHOLOGY_SWEEP_CHILD", &file)
-        .env("RAYON_NUM_THREADS", "2")
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while data_lines(&file).len() < 6 {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "the child sweep made no progress"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap(); // SIGKILL on Unix
-    child.wait().unwrap();
+    common::kill_child_after_rows(TEST_NAME, "MORPHOLOGY_SWEEP_CHILD", &file, 6);
     let before = data_lines(&file).len();
     let total = points().len();
     assert!(

@@ -2,11 +2,12 @@
 //! and resumed continues every chain from the same states and ends with the same rows as an uninterrupted run; a
 //! state whose row is missing finishes without a new step; a failed step restarts its chain cold.
 
+mod common;
+
 use std::{
     path::{Path, PathBuf},
-    process::Command,
     sync::atomic::{AtomicUsize, Ordering},
-    time::{Duration, Instant},
+    time::Duration,
 };
 
 use morphology::sweep::{
@@ -123,19 +124,7 @@ fn killed_and_resumed_chains_continue_from_the_written_states() {
     }
     let dir = temp_dir("kill");
     let file = dir.join("sweep.csv");
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", TEST_NAME, "--test-threads", "1"])
-        .env("MORPHOLOGY_STATES_CHILD", &file)
-        .env("RAYON_NUM_THREADS", "2")
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while std::fs::read_to_string(&file).map_or(0, |t| t.lines().count().saturating_sub(1)) < 4 {
-        assert!(start.elapsed() < Duration::from_secs(60), "no progress");
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap(); // SIGKILL on Unix
-    child.wait().unwrap();
+    common::kill_child_after_rows(TEST_NAME, "MORPHOLOGY_STATES_CHILD", &file, 4);
     let before = sorted_rows(&file).len();
     assert!(before < points().len(), "killed in the middle: {before}");
     let states = std::fs::read_dir(states_dir(&file)).unwrap().count();
