@@ -60,8 +60,9 @@ fn an_unevaluable_carried_state_is_reported_typed_by_the_protocol() {
     let mut coarse = relax_composite(&protocol, &mut |_| {}).unwrap();
     assert!(coarse.continuation_fallback.is_none());
     // A state with the ring of a vertex on the symmetry axis collapsed onto it (mirror
-    // symmetric, so it stays collapsed when carried): the bending energy there is undefined,
-    // the continued run fails, and the protocol runs again from its own start.
+    // symmetric, so it stays collapsed when carried): on its own mesh the state is taken as it
+    // is, the continued run's problem cannot be built (a zero metric entry of the collapsed
+    // facets), and the protocol runs again from its own start.
     coarse.polish = None;
     let surface = &coarse.mesh.surface;
     let x = &mut coarse.outcome.state.x;
@@ -79,10 +80,14 @@ fn an_unevaluable_carried_state_is_reported_typed_by_the_protocol() {
         .continuation_fallback
         .as_deref()
         .expect("the carried state failed");
-    let (name, source) = failed_term(why);
-    assert_eq!(name, "bending", "{why}");
     assert!(
-        matches!(source, ElasticError::NonFinite { .. }),
-        "{source:?}"
+        matches!(
+            why,
+            MinimizeError::InvalidInput {
+                field: "metric entry",
+                ..
+            }
+        ),
+        "{why:?}"
     );
 }

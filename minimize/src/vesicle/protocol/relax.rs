@@ -193,12 +193,9 @@ pub fn relax_composite_carried(
         initial_young_modulus: carried.young_modulus,
         ..protocol.clone()
     };
-    let recoverable = |e: &MinimizeError| {
-        !matches!(
-            e,
-            MinimizeError::InvalidInput { .. } | MinimizeError::Mesh { .. }
-        )
-    };
+    // The inputs are checked above, so an error from here on is the carried state's (a degenerate
+    // state fails already in building the problem, as an `InvalidInput` of its metric): every
+    // one is recoverable, and the protocol's own start reproduces an error that is not.
     // A state off the mirror space on a half-turn-symmetric branch (a kept half-turn polish, or a
     // relaxation that ran in that space) continues in the half-turn space, which holds the
     // mirror-symmetric states too: the mirror-reduced run from its symmetric twin would end at the
@@ -219,7 +216,7 @@ pub fn relax_composite_carried(
             start,
             observer,
         ) {
-            Err(e) if recoverable(&e) => {}
+            Err(_) => {}
             result => return result,
         }
     }
@@ -231,7 +228,7 @@ pub fn relax_composite_carried(
         start,
         observer,
     ) {
-        Err(e) if recoverable(&e) => {
+        Err(e) => {
             let mut fresh = relax_mesh(protocol, mesh, None, None, start, observer)?;
             fresh.continuation_fallback = Some(Box::new(e));
             Ok(fresh)
