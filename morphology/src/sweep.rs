@@ -44,7 +44,7 @@ use crate::error::{MorphologyError, Result};
 pub use lock::OutputLock;
 use results::Layout;
 pub use run::{read_checkpoint, run, run_checkpointed};
-pub use states::{states_dir, Checkpoint};
+pub use states::{fingerprint, states_dir, Checkpoint};
 
 /// The key columns of every results file, in this order.
 pub const KEY_COLUMNS: [&str; 4] = ["alpha", "solid_area_fraction", "reduced_volume", "facets"];

@@ -165,7 +165,7 @@ where
         points,
         options,
         results,
-        states: S::WRITTEN.then(|| states::states_dir(results)),
+        write_states: S::WRITTEN,
         failures,
         failures_layout,
         done,
@@ -226,9 +226,19 @@ pub fn read_checkpoint<S: Checkpoint>(
     options: &SweepOptions,
     point: &SweepPoint,
 ) -> Option<S> {
-    let id = identity_cells(point, options).join(",");
-    let path = states::state_path(&states::states_dir(results), point, &id);
-    S::from_values(point, &states::read_state(&path)?)
+    S::from_values(
+        point,
+        &states::read_state(&state_file(results, options, point))?,
+    )
+}
+
+/// The state file of `point` in the states folder of `results`.
+fn state_file(results: &Path, options: &SweepOptions, point: &SweepPoint) -> PathBuf {
+    states::state_path(
+        &states::states_dir(results),
+        point,
+        &identity_cells(point, options).join(","),
+    )
 }
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -240,8 +250,8 @@ struct Shared<'a, E> {
     points: &'a [SweepPoint],
     options: &'a SweepOptions,
     results: &'a Path,
-    /// The states folder, if the state type is written.
-    states: Option<PathBuf>,
+    /// Whether the state type is written to the states folder.
+    write_states: bool,
     failures: PathBuf,
     failures_layout: Layout,
     done: HashSet<String>,
@@ -277,13 +287,13 @@ impl<E: std::error::Error + Send + Sync + 'static> Shared<'_, E> {
     }
 
     fn state_file(&self, i: usize) -> Option<PathBuf> {
-        let dir = self.states.as_ref()?;
-        Some(states::state_path(dir, &self.points[i], &self.id(i)))
+        self.write_states
+            .then(|| state_file(self.results, self.options, &self.points[i]))
     }
 
     fn load<S: Checkpoint>(&self, i: usize) -> Option<S> {
-        let values = states::read_state(&self.state_file(i)?)?;
-        S::from_values(&self.points[i], &values)
+        self.write_states
+            .then(|| read_checkpoint(self.results, self.options, &self.points[i]))?
     }
 
     fn fail(&self, e: MorphologyError) {

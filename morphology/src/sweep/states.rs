@@ -68,14 +68,27 @@ pub fn states_dir(results: &Path) -> PathBuf {
     sibling(results, ".states")
 }
 
-/// The state file of the point whose identity (key and settings cells joined by commas) is `identity`: the key
-/// in readable form and a 64-bit FNV-1a hash of the whole identity.
-pub(crate) fn state_path(dir: &Path, p: &SweepPoint, identity: &str) -> PathBuf {
+/// The 64-bit FNV-1a hash of `text`: the same on every platform and version, so that it can name files and
+/// identify settings in results that outlive the program (the state files' names; a caller's fingerprint of its
+/// protocol as a settings column).
+///
+/// ```
+/// assert_eq!(morphology::sweep::fingerprint(""), 0xcbf2_9ce4_8422_2325);
+/// assert_ne!(morphology::sweep::fingerprint("a"), morphology::sweep::fingerprint("b"));
+/// ```
+pub fn fingerprint(text: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in identity.bytes() {
+    for b in text.bytes() {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
+    h
+}
+
+/// The state file of the point whose identity (key and settings cells joined by commas) is `identity`: the key
+/// in readable form and a 64-bit FNV-1a hash of the whole identity.
+pub(crate) fn state_path(dir: &Path, p: &SweepPoint, identity: &str) -> PathBuf {
+    let h = fingerprint(identity);
     dir.join(format!(
         "a{}_phi{}_v{}_f{}_{h:016x}.npy",
         p.alpha, p.solid_area_fraction, p.reduced_volume, p.facets

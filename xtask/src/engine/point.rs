@@ -177,7 +177,6 @@ pub fn coarse_state(
         previous: warm
             .filter(|_| start == Start::Carried)
             .map(|w| (w.reduced_volume, w.carried.clone())),
-        coarse_facets: s.coarse_facets,
         energy_over_8pi_b: r.report.energy_over_8pi_b,
         fluid_area_multiplier: multiplier(&r, 1)?,
         iterations: r.iterations,

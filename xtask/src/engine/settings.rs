@@ -27,13 +27,7 @@ pub fn protocol_fingerprint(thickness_over_radius: f64, poisson_ratio: f64) -> f
         poisson_ratio,
         0.99,
     );
-    let text = format!("{protocol:?}");
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    (h >> 16) as f64
+    (morphology::sweep::fingerprint(&format!("{protocol:?}")) >> 16) as f64
 }
 
 impl PointSettings {

@@ -10,9 +10,7 @@ use super::{point::point_spec, result::Start};
 /// The relaxed coarse mesh of one sweep point and the numbers of it that the point's row reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoarseState {
-    /// Target facets of the coarse mesh (with the point, its spec: [`point_spec`]).
-    pub coarse_facets: usize,
-    /// The relaxed state.
+    /// The relaxed state (its spec's target facets and the point give the spec back: [`point_spec`]).
     pub carried: CarriedState,
     /// E/(8πB) on the coarse mesh.
     pub energy_over_8pi_b: f64,
@@ -60,7 +58,7 @@ impl Checkpoint for CoarseState {
     /// carried state…, previous carried state…]`.
     fn to_values(&self) -> Vec<f64> {
         let mut v = vec![
-            self.coarse_facets as f64,
+            self.carried.spec.target_facets as f64,
             self.energy_over_8pi_b,
             self.fluid_area_multiplier,
             self.iterations as f64,
@@ -95,7 +93,6 @@ impl Checkpoint for CoarseState {
             _ => return None,
         };
         Some(Self {
-            coarse_facets,
             carried: CarriedState::from_values(spec, own).ok()?,
             energy_over_8pi_b: *energy,
             fluid_area_multiplier: *multiplier,
@@ -123,7 +120,6 @@ mod tests {
             facets: 800,
         };
         let s = CoarseState {
-            coarse_facets: 200,
             carried: CarriedState {
                 spec: point_spec(&p, 200).unwrap(),
                 state: vec![0.1, 0.2, 1.0 / 3.0],
